@@ -41,6 +41,8 @@ C_STEPS, C_REJECTED, C_LOG, C_MAX_RUN, C_STICKS, C_EVALS = 0, 1, 2, 3, 4, 5
 E_REBOUNDS, E_ENTRIES, E_STICKS, E_KINKS, E_LEAVES, E_GRAZING = range(6)
 N_EVENTS = 6
 S_TRACE, S_LOG_RESET = 0, 1
+# polishing a state event: Newton steps, and the residual |x - D| / max(1, D) that ends them
+NEWTON_STEPS, NEWTON_TOLERANCE = 4, 4e-16
 
 
 @jit_inline
@@ -180,6 +182,27 @@ def _first_exit(x0, v0, x1, v1, h, mode, backlash, probes):
         if hi - lo <= 1e-16:
             break
     return hi
+
+
+@jit
+def _polish_crossing(t, x, v, boundary, mode, t_start, period, seg_a, seg_b, coef, length, seg, pulses, active,
+                     model, load, omega, xi, error, backlash, damp_free, counts):
+    """Newton's method on g(t) = x(t) - boundary from the state (x, v) at t near the
+    crossing, each iterate integrated by one RK4 step of size -g / v: at most
+    ``NEWTON_STEPS`` steps, until |g| is round-off (``NEWTON_TOLERANCE`` relative to D).
+    Returns (t, v) at the crossing."""
+    for _ in range(NEWTON_STEPS):
+        g = x - boundary
+        if v == 0.0 or abs(g) <= NEWTON_TOLERANCE * max(1.0, abs(boundary)):
+            break
+        step = -g / v
+        a = _accel(t, x, v, mode, t_start, period, seg_a, seg_b, coef, length, seg, pulses, active,
+                   model, load, omega, xi, error, backlash, damp_free)
+        x, v = _rk4(t, x, v, a, step, mode, t_start, period, seg_a, seg_b, coef, length, seg, pulses, active,
+                    model, load, omega, xi, error, backlash, damp_free)
+        counts[C_EVALS] += 4
+        t += step
+    return t, v
 
 
 @jit
@@ -450,18 +473,9 @@ def integrate(model, load, omega, xi, error, backlash, restitution, hysteresis, 
                     xe, ve = _rk4(t, x, v, a0, dt, mode, t_start, period, seg_a, seg_b, coef, length, seg,
                                   pulses, active, model, load, omega, xi, error, backlash, damp_free)
                     counts[C_EVALS] += 3
-                    t_new = t + dt
-                    for _ in range(4):
-                        g = xe - boundary
-                        if ve == 0.0 or abs(g) <= 4e-16 * max(1.0, abs(boundary)):
-                            break
-                        step = -g / ve
-                        ae = _accel(t_new, xe, ve, mode, t_start, period, seg_a, seg_b, coef, length, seg, pulses,
-                                    active, model, load, omega, xi, error, backlash, damp_free)
-                        xe, ve = _rk4(t_new, xe, ve, ae, step, mode, t_start, period, seg_a, seg_b, coef, length,
-                                      seg, pulses, active, model, load, omega, xi, error, backlash, damp_free)
-                        counts[C_EVALS] += 4
-                        t_new += step
+                    t_new, ve = _polish_crossing(t + dt, xe, ve, boundary, mode, t_start, period, seg_a, seg_b,
+                                                 coef, length, seg, pulses, active, model, load, omega, xi,
+                                                 error, backlash, damp_free, counts)
                     t_new = min(max(t_new, t), tb)
                     x1, v1 = boundary, ve
                     a1 = _accel(t_new, x1, v1, mode, t_start, period, seg_a, seg_b, coef, length, seg, pulses,

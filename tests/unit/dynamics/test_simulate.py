@@ -91,3 +91,26 @@ def test_boundary_impacts_are_located_to_round_off():
         assert imp["velocity"][i + 1] == pytest.approx(abs(v(root)), abs=5e-12), i
         checked += 1
     assert checked >= 3, "no rebound followed by a flight: choose parameters with chattering"
+
+
+@pytest.mark.parametrize("offset", [-3e-3, -1e-4, 2e-3])
+def test_newton_polishing_reaches_the_closed_form_crossing(offset):
+    """The kernel's crossing polisher started off the crossing by ``offset`` (before or
+    after it) on the closed-form free flight ends on the crossing time to 1e-12 and its
+    velocity to 1e-12: Newton's method converges quadratically, so its few steps bring a
+    guess 3e-3 off to round-off, where one step would leave an error of about
+    a offset^2 / (2 v^2) ~ 1e-6 (issue 10: the polisher cut to one step)."""
+    p = CASE2
+    model = ImpactModel(MeshExcitation(stiffness=StiffnessModel.SQUARE, friction=False), switching=False)
+    args = model.kernel_arguments(p)
+    x, v = _flight(0.0, 0.0, 0.5, p)
+    root = brentq(lambda t: x(t) - p.backlash, 0.0, 2.5, xtol=1e-15, rtol=1e-15)
+    guess = root + offset
+    counts = np.zeros(6, dtype=np.int64)
+    t, v_end = K._polish_crossing(guess, x(guess), v(guess), p.backlash, K.FREE, 0.0, p.period,
+                                  args.breaks[0], args.breaks[1], args.coef, args.length, 0, args.pulses,
+                                  np.zeros(0, dtype=np.bool_), args.model, p.load, p.omega, p.damping, p.error,
+                                  p.backlash, args.damping_in_backlash, counts)
+    assert t == pytest.approx(root, abs=1e-12)
+    assert v_end == pytest.approx(v(root), abs=1e-12)
+    assert counts[K.C_EVALS] >= 8                # at least two Newton steps were needed

@@ -1,0 +1,113 @@
+"""The resumable sweep store (``analysis.store``): what it keeps, what it refuses.
+
+Known answers: a row saved is the row loaded, exactly; a task not saved reads as not
+finished with the documented fill values (period -2, status -1, NaN elsewhere); the
+fingerprint is a function of the description's content only (not of key order); a store
+of another sweep or a damaged one is refused with one error on ``out``."""
+
+from __future__ import annotations
+
+import json
+import shutil
+
+import numpy as np
+import pytest
+
+from geardyn.analysis.store import FIELDS, ChunkStore, fingerprint, is_chunk_store
+from geardyn.physics.errors import InvalidParameter
+
+DESCRIPTION = {"model": "impact", "vary": "omega", "values": [1.0, 1.1, 1.2, 1.3], "periods": [10, 5]}
+SAMPLES = 3
+
+
+def _row(seed: int) -> tuple:
+    rng = np.random.default_rng(seed)
+    return (rng.normal(size=(SAMPLES, 2)), seed % 7 - 1, float(rng.normal()), seed % 4, float(rng.uniform()),
+            float(rng.uniform()), rng.uniform(size=3))
+
+
+def _store(path, description=DESCRIPTION):
+    return ChunkStore(path, description, tasks=2, points=4, samples=SAMPLES)
+
+
+def test_fingerprint_depends_on_content_not_on_key_order():
+    reordered = dict(reversed(list(DESCRIPTION.items())))
+    assert fingerprint(reordered) == fingerprint(DESCRIPTION)
+    assert fingerprint({**DESCRIPTION, "values": [1.0, 1.1, 1.2, 1.31]}) != fingerprint(DESCRIPTION)
+    assert len(fingerprint(DESCRIPTION)) == 64                     # sha256, hex
+
+
+def test_saved_rows_come_back_exactly_after_reopening(tmp_path):
+    path = tmp_path / "sweep.zarr"
+    first = _store(path)
+    rows = [_row(1), _row(2)]
+    first.save(1, 2, rows)
+    again = _store(path)
+    assert (again.finished(0), again.finished(1)) == (False, True)
+    loaded = again.load(2, 2)
+    for got, want in zip(loaded, rows):
+        assert len(got) == len(FIELDS)
+        for g, w in zip(got, want):
+            np.testing.assert_array_equal(g, w)
+
+
+def test_rows_not_saved_read_as_the_fill_values(tmp_path):
+    store = _store(tmp_path / "sweep.zarr")
+    store.save(1, 2, [_row(1), _row(2)])
+    poincare, period, tle, status, impacts, share, fractions = store.load(0, 1)[0]
+    assert poincare.shape == (SAMPLES, 2) and np.isnan(poincare).all()
+    assert (int(period), int(status)) == (-2, -1)
+    assert np.isnan([tle, impacts, share]).all() and np.isnan(fractions).all() and fractions.shape == (3,)
+
+
+def test_a_store_of_another_sweep_is_refused(tmp_path):
+    path = tmp_path / "sweep.zarr"
+    _store(path)
+    with pytest.raises(InvalidParameter, match="different sweep") as info:
+        _store(path, {**DESCRIPTION, "periods": [10, 6]})
+    assert info.value.field == "out"
+
+
+def test_only_a_store_made_here_counts_as_one(tmp_path):
+    store_path = tmp_path / "sweep.zarr"
+    _store(store_path)
+    assert is_chunk_store(store_path)
+    plain = tmp_path / "plain"
+    plain.mkdir()
+    assert not is_chunk_store(plain)
+    (plain / "zarr.json").write_text("{not json")
+    assert not is_chunk_store(plain)
+    (plain / "zarr.json").write_text(json.dumps({"attributes": {"fingerprint": 3}}))
+    assert not is_chunk_store(plain)
+    (plain / "zarr.json").write_text(json.dumps({"attributes": ["fingerprint"]}))
+    assert not is_chunk_store(plain)
+    (plain / "zarr.json").write_text(json.dumps({"attributes": {"fingerprint": "abc"}}))
+    assert is_chunk_store(plain)
+    link = tmp_path / "link.zarr"
+    link.symlink_to(store_path)
+    assert not is_chunk_store(link)
+
+
+def test_a_folder_that_is_not_a_store_is_refused_untouched(tmp_path):
+    folder = tmp_path / "results"
+    folder.mkdir()
+    (folder / "thesis.txt").write_text("keep")
+    with pytest.raises(InvalidParameter, match="damaged"):
+        _store(folder)
+    assert [p.name for p in folder.iterdir()] == ["thesis.txt"]
+
+
+@pytest.mark.parametrize("damage", ["missing array", "truncated chunk"])
+def test_a_damaged_store_is_one_clear_error(tmp_path, damage):
+    path = tmp_path / "sweep.zarr"
+    _store(path).save(0, 0, [_row(3), _row(4)])
+    if damage == "missing array":
+        shutil.rmtree(path / "tle")
+        with pytest.raises(InvalidParameter, match="damaged .*remove it") as info:
+            _store(path)
+    else:
+        chunk = next(p for p in (path / "poincare").rglob("*") if p.is_file() and p.name != "zarr.json")
+        chunk.write_bytes(chunk.read_bytes()[:5])
+        with pytest.raises(InvalidParameter, match="damaged") as info:
+            _store(path).load(0, 2)
+    assert info.value.field == "out"

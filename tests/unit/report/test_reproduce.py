@@ -1,0 +1,75 @@
+"""``reproduce()`` on stand-in sections: the sizes it asks of each section in quick and
+full mode (the resolutions docs/guide.md 7 states), the summary it returns, the progress it
+reports and the warnings it records; the sections themselves are tested in
+test_sections.py."""
+
+from __future__ import annotations
+
+import json
+import warnings
+
+import pytest
+
+from geardyn.physics.errors import GeardynWarning
+from geardyn.report import reproduce as rp
+from geardyn.report.comparison import Check, Row, Section
+
+BUILDERS = ("geometry_section", "stiffness_section", "load_sharing_section", "friction_section", "table2_section",
+            "switching_section", "cases_section", "transient_section", "boundary_section", "bifurcation_sections")
+
+
+@pytest.fixture
+def calls(monkeypatch):
+    seen = {}
+
+    def stand_in(name):
+        def build(pair, *args):
+            seen[name] = args
+            return Section(name, name, "", [Row("t", name, 1.0, "1")])
+        return build
+
+    for name in BUILDERS:
+        monkeypatch.setattr(rp, name, stand_in(name))
+    return seen
+
+
+@pytest.mark.parametrize("quick, sizes", [
+    (True, {"stiffness_section": (400,), "load_sharing_section": (400,), "friction_section": (401,),
+            "cases_section": (200, 60), "transient_section": (400,), "boundary_section": (True,),
+            "bifurcation_sections": (True,)}),
+    (False, {"stiffness_section": (2000,), "load_sharing_section": (2000,), "friction_section": (2001,),
+             "cases_section": (600, 200), "transient_section": (1000,), "boundary_section": (False,),
+             "bifurcation_sections": (False,)}),
+])
+def test_every_section_is_asked_for_its_mode_sizes(calls, quick, sizes):
+    todo = rp._sections(quick)
+    assert len(todo) == len(BUILDERS)
+    for _, build in todo:
+        build()
+    assert calls == {**{name: () for name in BUILDERS}, **sizes}
+
+
+def test_summary_progress_and_warnings(monkeypatch, tmp_path):
+    def warns():
+        warnings.warn("fit outside its range", GeardynWarning, stacklevel=1)
+        return Section("a", "A", "", [Row("t", "judged in", 1.0, "1", 1.0, 0.1),
+                                      Row("t", "judged out", 2.0, "1", 1.0, 0.1),
+                                      Row("t", "shown", 3.0, "1")],
+                       [Check("yes", True, ""), Check("no", False, "")])
+
+    def several():
+        return [Section("b", "B", "", [Row("t", "out", 5.0, "1", 1.0, 0.5)], [Check("yes", True, "")]),
+                Section("c", "C", "", [])]
+
+    monkeypatch.setattr(rp, "_sections", lambda quick: [("first", warns), ("second", several)])
+    progress = []
+    summary = rp.reproduce(tmp_path / "out", quick=True, progress=lambda *a: progress.append(a))
+    assert progress == [("first", 0, 2), ("second", 1, 2), ("done", 2, 2)]
+    assert {k: summary[k] for k in ("numbers", "judged", "outside_tolerance", "checks_confirmed", "checks")} == {
+        "numbers": 4, "judged": 3, "outside_tolerance": 2, "checks_confirmed": 2, "checks": 3}
+    results = json.loads((tmp_path / "out" / "results.json").read_text())
+    meta = results["meta"]
+    assert meta["mode"] == "quick" and meta["gear pair"] == "paper Table 1"
+    assert meta["warnings"] == "fit outside its range"
+    assert [s["key"] for s in results["sections"]] == ["a", "b", "c"]
+    assert summary["report_html"].endswith("report.html") and summary["results_json"].endswith("results.json")

@@ -32,7 +32,11 @@ from geardyn.analysis.lyapunov import compare_lyapunov
 from geardyn.analysis.sweep import transitions
 from geardyn.dynamics.models import ImpactFreeModel, ImpactModel
 from geardyn.dynamics.simulate import simulate
-from geardyn.dynamics.steady_state import boundary_impacts, detect_period, steady_state_cycles
+from geardyn.dynamics.steady_state import (
+    boundary_impacts,
+    detect_period,
+    steady_state_cycles,
+)
 from geardyn.parameters.calibration import calibrate
 from geardyn.parameters.dimensionless import DimensionlessParameters
 from geardyn.parameters.paper import table1_pair
@@ -43,7 +47,12 @@ from geardyn.physics.mesh_stiffness import mesh_stiffness
 from geardyn.report import bifurcation as bif
 from geardyn.report.dynamics import cases_section, transient_section
 from geardyn.report.impacts import switching_section, table2_section
-from geardyn.report.meshing import friction_section, geometry_section, load_sharing_section, stiffness_section
+from geardyn.report.meshing import (
+    friction_section,
+    geometry_section,
+    load_sharing_section,
+    stiffness_section,
+)
 
 pytestmark = pytest.mark.filterwarnings("ignore::geardyn.physics.errors.GeardynWarning")
 
@@ -353,7 +362,11 @@ def test_bifurcation_rows_pair_each_paper_value_with_our_nearest_transition(pair
 
 
 def test_table6_rows_and_checks_are_the_boundary_statistics(pair):
-    from geardyn.analysis.boundary import boundary_impact_statistics, boundary_sweep, suppression_threshold
+    from geardyn.analysis.boundary import (
+        boundary_impact_statistics,
+        boundary_sweep,
+        suppression_threshold,
+    )
     from geardyn.report import boundary as b6
 
     s = b6.boundary_section(pair, quick=True)

@@ -1,0 +1,80 @@
+"""The report section builders of Cases 1-4 and the transient of 4.4 / 4.7 (report.dynamics) on the built-in
+pair: each row holds the number it names beside the paper number of the row it names, with the stated tolerance; each
+check says what its evidence shows. References: report_section_helpers.py."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from report_section_helpers import (
+    PUB,
+    Z1,
+    by_quantity,
+    checks_of,
+)
+
+from geardyn.analysis.lyapunov import compare_lyapunov
+from geardyn.dynamics.models import ImpactFreeModel, ImpactModel
+from geardyn.dynamics.simulate import simulate
+from geardyn.dynamics.steady_state import (
+    boundary_impacts,
+    detect_period,
+    steady_state_cycles,
+)
+from geardyn.parameters.calibration import calibrate
+from geardyn.parameters.dimensionless import DimensionlessParameters
+from geardyn.report.dynamics import cases_section, transient_section
+
+pytestmark = pytest.mark.filterwarnings("ignore::geardyn.physics.errors.GeardynWarning")
+
+
+# --- dynamics --------------------------------------------------------------------------
+
+
+def _case(i: int, e: float) -> DimensionlessParameters:
+    c = PUB["cases"]
+    return DimensionlessParameters(load=c["load"][i], omega=c["omega"][i], damping=c["damping"][i],
+                                   error=c["error"][i], backlash=c["backlash"][i], restitution=e)
+
+
+def test_cases_rows_are_the_runs_of_the_paper_parameters(pair):
+    transient, periods = 20, 10
+    s = cases_section(pair, transient, periods)
+    e = calibrate(pair).restitution
+    assert len(s.rows) == 4 * 2 * 3 and len(s.checks) == 4 * 3 and len(s.figures) == 4
+    i = 1                                                     # Case 2: F 0.08, xi 0.5, eps 0.12
+    rows = {r.quantity: r for r in s.rows if r.table == "Case 2"}
+    for label, model in (("with impacts", ImpactModel()), ("impact-free", ImpactFreeModel())):
+        tr = simulate(model, _case(i, e), periods=periods, transient=transient)
+        period = detect_period(tr.poincare[transient:])
+        assert rows[f"{label}: detected period (paper: period-2 with disengagement)"].ours == float(period or 0)
+        both = compare_lyapunov(model, _case(i, e), periods=periods, transient=transient)
+        assert rows[f"{label}: top Lyapunov exponent, two trajectories"].ours == pytest.approx(both.benettin, rel=1e-12)
+        assert rows[f"{label}: top Lyapunov exponent, saltation matrices"].ours == pytest.approx(both.saltation,
+                                                                                                   rel=1e-12)
+    assert "F = 0.08, omega = 1.2, xi = 0.5, eps = 0.12, D = 1" in s.figures[1].caption
+    assert f"e = {e:.4f}" in s.text and "20 transient + 10 sampled" in s.text
+
+
+def test_transient_rows_are_the_steady_state_of_case_1(pair):
+    periods = 60
+    s = transient_section(pair, periods)
+    e = calibrate(pair).restitution
+    tr = simulate(ImpactModel(), _case(0, e), periods=periods, transient=0)
+    steady = steady_state_cycles(tr.poincare, detect_period(tr.poincare[-30:]), tol=1e-4)
+    t = PUB["transient"]
+    rows = by_quantity(s)
+    r = rows["meshing cycles to the steady state (Case 1, impact system)"]
+    assert (r.ours, r.paper) == (float(steady or 0), t["steady_state_cycles"])
+    assert rows["pinion rotations to the steady state"].ours == pytest.approx((steady or 0) / Z1)
+    assert rows["pinion rotations to the steady state"].paper == t["pinion_rotations"]
+    r = rows["consecutive tooth surface boundary impacts in the transient"]
+    assert (r.ours, r.paper) == (float(boundary_impacts(tr).longest_run["surface"]), t["consecutive_surface_impacts"])
+    d = PUB["damping_impacts"]
+    runs = [rows[f"consecutive surface boundary impacts at xi = {xi:g}"] for xi in d["damping"]]
+    assert [r.paper for r in runs] == d["consecutive_impacts"]
+    base = DimensionlessParameters(load=0.08, omega=1.2, damping=d["damping"][2], error=0.2, restitution=e)
+    run = simulate(ImpactModel(), base, periods=periods, transient=0)
+    assert runs[2].ours == boundary_impacts(run).longest_run["surface"]
+    counts = [r.ours for r in runs]
+    assert list(checks_of(s).values())[1] == bool(np.all(np.diff(counts) <= 0) and counts[0] > counts[-1])

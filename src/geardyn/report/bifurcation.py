@@ -71,7 +71,7 @@ def bifurcation_section(pair: GearPair, key: str, num: int, transient: int, samp
     for name, r in runs.items():
         periodic = r.period > 0
         ok = float(np.mean(r.tle[periodic] < 1e-3)) if periodic.any() else 1.0
-        checks.append(Check(f"{name} system: the top Lyapunov exponent is not positive wherever a period is detected",
+        checks.append(Check(f"{name.capitalize()} system: the top Lyapunov exponent is not positive wherever a period is detected",
                             ok == 1.0, f"{100 * ok:.0f}% of {int(periodic.sum())} periodic values"))
     listing = "; ".join(f"{t['value']:.4g} {t['kind']} ({t['from']} -> {t['to']})" for t in found["impact"][:20])
     text = (f"Sweep of {vary} over [{lo:g}, {hi:g}] with {num} values, fixed "

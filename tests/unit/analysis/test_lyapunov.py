@@ -37,9 +37,11 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 import pytest
 
-from geardyn.analysis.lyapunov import top_lyapunov
+from geardyn.analysis.lyapunov import LyapunovComparison, top_lyapunov
 from geardyn.dynamics.models import ImpactFreeModel, ImpactModel, MeshExcitation
 from geardyn.dynamics.simulate import Integration, simulate
 from geardyn.dynamics.steady_state import detect_period
@@ -116,3 +118,14 @@ def test_exponent_does_not_depend_on_separation(model, tol):
 def test_bad_input_raises(kwargs):
     with pytest.raises(InvalidParameter):
         top_lyapunov(LINEAR, _linear(0.2), **{"transient": 0, **kwargs})
+
+
+def test_comparison_points_at_the_periods_where_the_methods_differ():
+    """Periods ranked by |Benettin growth - saltation ln R11| over the periods both have."""
+    c = LyapunovComparison(benettin=0.2, saltation=0.25, second=-1.0,
+                           benettin_growth=np.array([0.1, 0.5, 0.2, 0.9]),
+                           saltation_growth=np.array([[0.1, -1], [0.0, -1], [0.25, -1], [0.2, -1], [9.0, -1]]),
+                           status=0, period=5.2)
+    assert c.difference == pytest.approx(0.05)
+    assert c.worst_periods(2).tolist() == [3, 1]
+    assert c.worst_periods().tolist() == [3, 1, 2, 0]         # only the four periods both methods have

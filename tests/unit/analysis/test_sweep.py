@@ -229,3 +229,57 @@ def test_a_sweep_row_is_what_its_simulation_gives():
     tle, _ = top_lyapunov(model, base, periods=samples, transient=0, x0=tuple(tr.poincare[transient]),
                           integration=settings)
     assert row.tle[0] == tle
+
+
+def test_axis_is_num_evenly_spaced_values_checked():
+    np.testing.assert_array_equal(sweep_module.axis(0.5, 2.5, 5), [0.5, 1.0, 1.5, 2.0, 2.5])
+    for args, field in (((0.0, 1.0, 1), "num"), ((0.0, 1.0, 10**6 + 1), "num"), ((math.nan, 1.0, 3), "start"),
+                        ((0.0, math.inf, 3), "stop"), ((True, 1.0, 3), "start"), (("0", 1.0, 3), "start")):
+        with pytest.raises(InvalidParameter) as info:
+            sweep_module.axis(*args)
+        assert info.value.field == field
+
+
+def test_a_map_cell_is_the_sweep_row_of_its_two_values():
+    """parameter_map on a 2 x 3 grid: cell (i, j) is the sweep row of (first[i], second[j])."""
+    loads, omegas = np.array([0.08, 0.12]), np.array([1.0, 1.2, 1.4])
+    run = {"transient": 20, "samples": 8}
+    m = sweep_module.parameter_map(MODEL, BASE, ("load", loads), ("omega", omegas), lyapunov=True, chunk_size=4, **run)
+    assert [name for name, _ in m.axes] == ["load", "omega"]
+    assert m.period.shape == m.tle.shape == m.status.shape == m.impacts_per_period.shape == (2, 3)
+    assert m.state_fractions.shape == (2, 3, 3)
+    for i, load in enumerate(loads):
+        (row,) = sweep(MODEL, dataclasses.replace(BASE, load=float(load)), "omega", omegas, lyapunov=True, **run)
+        np.testing.assert_array_equal(m.period[i], row.period)
+        np.testing.assert_array_equal(m.tle[i], row.tle)
+        np.testing.assert_array_equal(m.status[i], row.status)
+        np.testing.assert_array_equal(m.impacts_per_period[i], row.impacts_per_period)
+        np.testing.assert_array_equal(m.state_fractions[i], row.state_fractions)
+    with pytest.raises(InvalidParameter, match="two different parameters"):
+        sweep_module.parameter_map(MODEL, BASE, ("load", loads), ("load", loads), **run)
+
+
+def test_a_worker_ends_when_its_parent_is_gone(tmp_path):
+    """_end_with_parent in a forked child of a short-lived parent: the child, which would
+    sleep for a minute, is gone (or a zombie awaiting its reaper) within 5 s of the
+    parent's exit."""
+    import subprocess
+    import sys
+    import time
+    from pathlib import Path
+
+    code = ("import os, time\nfrom geardyn.analysis.sweep import _end_with_parent\npid = os.fork()\n"
+            "if pid == 0:\n    _end_with_parent()\n    time.sleep(60)\n    os._exit(0)\nprint(pid, flush=True)\n")
+    child = int(subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60,
+                               check=True).stdout)
+    stat = Path(f"/proc/{child}/stat")
+    deadline = time.monotonic() + 5
+    while time.monotonic() < deadline:
+        try:
+            if stat.read_text().rsplit(")", 1)[1].split()[0] == "Z":
+                break
+        except (FileNotFoundError, ProcessLookupError):
+            break
+        time.sleep(0.1)
+    else:
+        pytest.fail(f"the child {child} outlived its parent by 5 s")

@@ -49,6 +49,7 @@ from geardyn.physics.contact import CONTACT_RANGES, ContactLaw, HysteresisLaw
 from geardyn.physics.errors import InvalidParameter
 from geardyn.physics.impact import (
     IMPACT_RANGES,
+    ImpactResult,
     energy_impact,
     energy_impact_history,
     hertz_duration_factor,
@@ -476,3 +477,11 @@ def test_history_is_finite_at_the_corners(law, e, n):
         h = energy_impact_history(ContactLaw(k, n, e, law), m, v, samples=50)
         assert _finite_positive(h.result)
         assert all(np.all(np.isfinite(a)) for a in (h.time, h.deformation, h.rate, h.force))
+
+
+def test_record_states_each_number_in_the_unit_its_key_names():
+    r = ImpactResult(velocity_in=1.5, velocity_out=-0.75, peak_force=60.0, max_deformation=2e-6,
+                     compression_time=1.25e-6, restitution_time=0.5e-6)
+    assert r.record() == {"velocity_m_per_s": 1.5, "velocity_out_m_per_s": -0.75, "peak_force_N": 60.0,
+                          "duration_us": pytest.approx(1.75), "compression_us": pytest.approx(1.25),
+                          "restitution_us": pytest.approx(0.5), "max_deformation_m": 2e-6}

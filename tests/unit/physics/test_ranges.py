@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import itertools
 import math
+import pickle
 
 import numpy as np
 import pytest
@@ -149,3 +150,11 @@ def test_switching_at_the_operating_corners(pair, speed, power):
     values = [*cycle.stage_durations.values(), *(i.peak_force for i in cycle.impacts.values()),
               *(i.impact.duration for i in cycle.impacts.values())]
     assert all(math.isfinite(v) and v > 0 for v in values)
+
+
+def test_out_of_range_travels_between_processes_intact():
+    """A worker's error is pickled back to the parent: field, value, range and message survive."""
+    err = OutOfRange("pinion.teeth", 3, Range(7, 400, "teeth"))
+    back = pickle.loads(pickle.dumps(err))
+    assert type(back) is OutOfRange
+    assert (back.field, back.value, back.allowed, str(back)) == (err.field, 3, err.allowed, str(err))

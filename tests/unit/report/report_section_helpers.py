@@ -24,6 +24,7 @@ References:
 from __future__ import annotations
 
 import math
+import re
 
 from geardyn.parameters.published import published
 
@@ -46,3 +47,35 @@ def checks_of(section) -> dict:
     """statement -> confirmed."""
     return {c.statement: c.confirmed for c in section.checks}
 
+
+
+#: The units a report row may state (SI and the dimensionless model's).
+UNITS = {"1", "mm", "kg", "us", "N", "N/m", "%", "N/(mm um)", "1/tau", "mesh periods", "cycles", "rotations",
+         "impacts", "count", "1/period", "F", "eps", "omega", "load", "damping", "error"}
+TABLES = re.compile(r"(Table \d+( ratios)?|geometry|stiffness|load sharing|friction|Case [1-4]|4\.[47])")
+PNG = b"\x89PNG\r\n\x1a\n"
+
+
+def _sentence(text, what: str) -> None:
+    """A sentence of the report: a non-empty string that starts with a capital or a section
+    number and is not shouted."""
+    assert isinstance(text, str) and text, what
+    assert text[0].isupper() or text[0].isdigit(), f"{what} starts in lower case: {text!r}"
+    assert not text.isupper() and "XX" not in text, f"{what}: {text!r}"
+
+
+def assert_presentable(section) -> None:
+    """The report's style: titles, texts, statements and captions as sentences, every row
+    in a known table with a known unit, every figure a PNG."""
+    for text, what in ((section.title, "title"), (section.text, "text")):
+        _sentence(text, what)
+    for r in section.rows:
+        assert TABLES.fullmatch(r.table), r.table
+        assert r.unit in UNITS, (r.quantity, r.unit)
+        assert isinstance(r.quantity, str) and r.quantity and not r.quantity.isupper() and "XX" not in r.quantity
+    for c in section.checks:
+        _sentence(c.statement, "statement")
+        assert isinstance(c.evidence, str) and c.evidence and not c.evidence.isupper() and "XX" not in c.evidence
+    for f in section.figures:
+        _sentence(f.caption, "caption")
+        assert f.png.startswith(PNG)

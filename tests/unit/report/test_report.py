@@ -261,3 +261,41 @@ def test_write_report_with_a_nan_result(tmp_path):
     results = _strict_json(paths["json"].read_text(encoding="utf-8"))
     assert results["sections"][0]["rows"][0]["within_tolerance"] is False
     assert 'class="outside"' in paths["html"].read_text(encoding="utf-8")
+
+
+class _Structure(HTMLParser):
+    """Tags nest and close (void tags aside) and no text stands directly in a structural
+    element (between rows, list items, sections or figures)."""
+
+    VOID = {"meta", "img", "br", "hr", "link"}
+    STRUCTURAL = {"html", "head", "body", "table", "tr", "ul", "section", "nav", "figure"}
+
+    def __init__(self):
+        super().__init__()
+        self.stack, self.stray, self.misnested = [], [], []
+
+    def handle_starttag(self, tag, attrs):
+        if tag not in self.VOID:
+            self.stack.append(tag)
+
+    def handle_endtag(self, tag):
+        if self.stack and self.stack[-1] == tag:
+            self.stack.pop()
+        else:
+            self.misnested.append((tag, list(self.stack)))
+
+    def handle_data(self, data):
+        if self.stack and self.stack[-1] in self.STRUCTURAL and data.strip():
+            self.stray.append((self.stack[-1], data))
+
+
+def test_the_page_is_well_formed(page):
+    import re
+
+    text, _ = page
+    parser = _Structure()
+    parser.feed(text)
+    parser.close()
+    assert parser.misnested == [] and parser.stack == [] and parser.stray == []
+    assert all(tag == tag.lower() for tag in re.findall(r"</?([A-Za-z][A-Za-z0-9]*)", text))
+    assert text.startswith("<!DOCTYPE html>")

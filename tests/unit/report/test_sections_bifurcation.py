@@ -10,10 +10,12 @@ import numpy as np
 import pytest
 from report_section_helpers import (
     PUB,
+    assert_presentable,
 )
 
-from geardyn.analysis.sweep import transitions
+from geardyn.analysis.sweep import SweepResult, transitions
 from geardyn.report import bifurcation as bif
+from geardyn.report.comparison import Section
 
 pytestmark = pytest.mark.filterwarnings("ignore::geardyn.physics.errors.GeardynWarning")
 
@@ -29,6 +31,7 @@ pytestmark = pytest.mark.filterwarnings("ignore::geardyn.physics.errors.GeardynW
     ("impact system: jump; boundary impact from single- to double-tooth zone", bif.PERIOD_KINDS | {"jump",
                                                                                                   "boundary impact zone"}),
     ("two impacts per cycle", {"boundary impacts per cycle"}),
+    ("impact-free system: jump; boundary impact region shifts", bif.PERIOD_KINDS | {"jump", "boundary impact zone"}),
     ("impact-free system disengages; impact system keeps meshing", bif.ALL_KINDS),
 ])
 def test_paper_transition_texts_map_to_our_kinds(text, kinds):
@@ -37,6 +40,8 @@ def test_paper_transition_texts_map_to_our_kinds(text, kinds):
 
 def test_bifurcation_rows_pair_each_paper_value_with_our_nearest_transition(pair):
     s, runs = bif.bifurcation_section(pair, "table8", 6, 20, 10, 1)
+    assert_presentable(s)
+    assert len(s.figures) == 1 and all(r.table == "Table 8" for r in s.rows)
     table = PUB["table8"]
     found = transitions(runs["impact"])
     assert len(s.rows) == len(table["values"]) + 2
@@ -53,3 +58,65 @@ def test_bifurcation_rows_pair_each_paper_value_with_our_nearest_transition(pair
     for c, r in zip(s.checks, runs.values()):
         periodic = r.period > 0
         assert c.confirmed == bool(np.all(r.tle[periodic] < 1e-3))
+
+
+def _result(vary, values, period, tle):
+    n = len(values)
+    return SweepResult(vary=vary, values=np.asarray(values, float), poincare=np.zeros((n, 4, 2)),
+                       period=np.asarray(period), tle=np.asarray(tle, float), status=np.zeros(n, int),
+                       impacts_per_period=np.zeros(n), double_zone_share=np.full(n, np.nan),
+                       state_fractions=np.zeros((n, 3)), direction="fixed")
+
+
+def _statements(monkeypatch, pair, impact_chaos_until, free_chaos_until, heavy_chaotic, damping_tail_periodic):
+    """statement_checks on synthetic sweeps of 10 values: chaos (period -1, exponent 0.05)
+    up to the given index of the load sweep, period 1 after; the F = 0.3 sweep it asks for
+    is answered with or without a chaotic value."""
+    loads = np.linspace(0.0, 0.2, 10)
+
+    def load_sweep(until):
+        return _result("load", loads, [-1 if i <= until else 1 for i in range(10)],
+                       [0.05 if i <= until else -0.1 for i in range(10)])
+
+    damping = _result("damping", np.linspace(0, 1, 10), [1] * 9 + [1 if damping_tail_periodic else -1], [-0.1] * 10)
+    runs = {"table7": {"impact": _result("omega", np.linspace(0.5, 2.5, 10), [-1] * 10, [0.05] * 10)},
+            "table8": {"impact": load_sweep(impact_chaos_until), "impact-free": load_sweep(free_chaos_until)},
+            "table9": {"impact": damping}}
+    asked = {}
+
+    def fake_sweep(model, base, vary, values, **kwargs):
+        asked.update(base=base, vary=vary, values=values, **kwargs)
+        chaotic = [heavy_chaotic and i == 3 for i in range(len(values))]
+        return [_result(vary, values, [-1 if c else 1 for c in chaotic], [0.05 if c else -0.1 for c in chaotic])]
+
+    monkeypatch.setattr(bif, "sweep", fake_sweep)
+    s = bif.statement_checks(pair, runs, 10, 30, 12, 1)
+    assert_presentable(s)
+    return [c.confirmed for c in s.checks], asked
+
+
+def test_statements_are_confirmed_exactly_when_the_sweeps_show_them(monkeypatch, pair):
+    confirmed, asked = _statements(monkeypatch, pair, 4, 1, False, True)
+    assert confirmed == [True, True, True, True, True]
+    assert asked["base"].load == 0.3 and asked["vary"] == "omega" and asked["lyapunov"] is True
+    np.testing.assert_allclose(asked["values"], np.linspace(0.5, 2.5, 10))
+    assert (asked["transient"], asked["samples"], asked["executor"]) == (30, 12, 1)
+    # chaos left at the same load by both, a non-periodic damping tail, chaos at F = 0.3
+    confirmed, _ = _statements(monkeypatch, pair, 1, 1, True, False)
+    assert confirmed == [True, True, False, False, False]
+    # chaos reaching into the last fifth of the load range: the impact system is not periodic there
+    confirmed, _ = _statements(monkeypatch, pair, 8, 1, False, True)
+    assert confirmed[0] is False and confirmed[2] is True
+
+
+@pytest.mark.parametrize("quick, sizes", [(True, (40, 200, 60, 2)), (False, (160, 300, 100, 2))])
+def test_the_four_tables_and_the_statements_at_the_mode_sizes(monkeypatch, pair, quick, sizes):
+    calls = []
+    monkeypatch.setattr(bif, "bifurcation_section",
+                        lambda pair, key, *args: (calls.append((key, args)) or Section(key, key, ""), {key: key}))
+    monkeypatch.setattr(bif, "statement_checks",
+                        lambda pair, runs, *args: calls.append(("statements", args, runs)) or Section("s", "s", ""))
+    sections = bif.bifurcation_sections(pair, quick)
+    assert [s.key for s in sections] == ["table7", "table8", "table9", "table10", "s"]
+    assert calls[:4] == [(key, sizes) for key in ("table7", "table8", "table9", "table10")]
+    assert calls[4][1] == sizes and set(calls[4][2]) == {"table7", "table8", "table9", "table10"}

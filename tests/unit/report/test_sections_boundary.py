@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 from report_section_helpers import (
     PUB,
+    assert_presentable,
     by_quantity,
     checks_of,
 )
@@ -33,6 +34,7 @@ def test_table6_rows_and_checks_are_the_boundary_statistics(pair):
     from geardyn.report import boundary as b6
 
     s = b6.boundary_section(pair, quick=True)
+    assert_presentable(s)
     e = calibrate(pair).restitution
     t6 = PUB["table6"]
     rows = by_quantity(s)

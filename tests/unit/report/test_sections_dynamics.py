@@ -9,6 +9,7 @@ import pytest
 from report_section_helpers import (
     PUB,
     Z1,
+    assert_presentable,
     by_quantity,
     checks_of,
 )
@@ -40,6 +41,7 @@ def _case(i: int, e: float) -> DimensionlessParameters:
 def test_cases_rows_are_the_runs_of_the_paper_parameters(pair):
     transient, periods = 20, 10
     s = cases_section(pair, transient, periods)
+    assert_presentable(s)
     e = calibrate(pair).restitution
     assert len(s.rows) == 4 * 2 * 3 and len(s.checks) == 4 * 3 and len(s.figures) == 4
     i = 1                                                     # Case 2: F 0.08, xi 0.5, eps 0.12
@@ -59,6 +61,8 @@ def test_cases_rows_are_the_runs_of_the_paper_parameters(pair):
 def test_transient_rows_are_the_steady_state_of_case_1(pair):
     periods = 60
     s = transient_section(pair, periods)
+    assert_presentable(s)
+    assert len(s.figures) == 1
     e = calibrate(pair).restitution
     tr = simulate(ImpactModel(), _case(0, e), periods=periods, transient=0)
     steady = steady_state_cycles(tr.poincare, detect_period(tr.poincare[-30:]), tol=1e-4)

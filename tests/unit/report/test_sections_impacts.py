@@ -10,6 +10,7 @@ from report_section_helpers import (
     EPS,
     PUB,
     Z1,
+    assert_presentable,
     by_quantity,
     checks_of,
 )
@@ -28,6 +29,8 @@ def table2(pair):
 
 
 def test_table2_pairs_each_of_our_numbers_with_its_paper_number(table2):
+    assert_presentable(table2)
+    assert len(table2.figures) == 1
     t2 = PUB["table2"]
     rows = by_quantity(table2)
     for label, key, tol in (("energy method peak force", "energy_peak_force_N", 0.05),
@@ -36,7 +39,7 @@ def test_table2_pairs_each_of_our_numbers_with_its_paper_number(table2):
                             ("impulse method duration", "impulse_duration_us", 0.10)):
         for v, paper in zip(t2["velocity_m_per_s"], t2[key]):
             r = rows[f"{label} at {v:g} m/s"]
-            assert (r.table, r.paper, r.tolerance) == ("Table 2", paper, tol)
+            assert (r.table, r.paper, r.tolerance, r.unit) == ("Table 2", paper, tol, "N" if label.endswith("force") else "us")
 
 
 def test_table2_calibrated_cells_are_exact_and_impulse_method_follows_hertz(table2):
@@ -58,7 +61,7 @@ def test_table2_calibrated_cells_are_exact_and_impulse_method_follows_hertz(tabl
         r = rows[f"energy / impulse peak force at {v} m/s"]
         assert r.ours == pytest.approx(rows[f"energy method peak force at {v} m/s"].ours
                                        / rows[f"impulse method peak force at {v} m/s"].ours, rel=1e-12)
-        assert r.tolerance is None
+        assert (r.tolerance, r.table, r.unit) == (None, "Table 2 ratios", "1")
         d = rows[f"energy / impulse duration at {v} m/s"]
         assert d.ours == pytest.approx(rows[f"energy method duration at {v} m/s"].ours
                                        / rows[f"impulse method duration at {v} m/s"].ours, rel=1e-12)
@@ -85,6 +88,7 @@ def switching(pair):
 
 
 def test_switching_rows_pair_the_paper_tables(switching):
+    assert_presentable(switching)
     pub = PUB
     columns = {"mesh in impact": "mesh_in_impact", "double mesh in": "double_mesh", "double to single impact":
                "double_to_single_impact", "single mesh": "single_mesh", "single to double impact":

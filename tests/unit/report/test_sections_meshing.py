@@ -18,6 +18,7 @@ from report_section_helpers import (
     RB2,
     Z1,
     M,
+    assert_presentable,
     by_quantity,
     checks_of,
 )
@@ -40,6 +41,8 @@ pytestmark = pytest.mark.filterwarnings("ignore::geardyn.physics.errors.GeardynW
 
 def test_geometry_rows_are_the_closed_forms(pair):
     s = geometry_section(pair)
+    assert_presentable(s)
+    assert s.figures == [] and s.checks == []
     rows = by_quantity(s)
     cr = rows["contact ratio"]
     assert (cr.table, cr.ours, cr.paper, cr.unit) == ("Table 1", pytest.approx(EPS, rel=1e-12), 1.595, "1")
@@ -67,6 +70,7 @@ def test_geometry_rows_are_the_closed_forms(pair):
 
 def test_stiffness_rows_are_the_zone_means(pair):
     s = stiffness_section(pair, 200)
+    assert_presentable(s)
     rows = by_quantity(s)
     for coupling, tag in ((False, "no coupling"), (True, "with coupling")):
         mean, double, single = mesh_stiffness(pair, samples=200, coupling=coupling).zone_means()
@@ -92,6 +96,8 @@ def test_stiffness_rows_are_the_zone_means(pair):
 
 def test_load_sharing_rows_are_the_stiffness_rule(pair):
     s = load_sharing_section(pair, 200)
+    assert_presentable(s)
+    assert len(s.figures) == 1
     prop = load_sharing(pair, samples=200, rule="stiffness")
     double = prop.phase < EPS - 1
     rows = by_quantity(s)
@@ -103,6 +109,8 @@ def test_load_sharing_rows_are_the_stiffness_rule(pair):
 
 def test_friction_rows_andchecks_of(pair):
     s = friction_section(pair, 201)
+    assert_presentable(s)
+    assert len(s.figures) == 1
     fp = friction_along_engagement(pair, speed_rpm=1000.0, power_W=800.0, samples=201)
     rows = by_quantity(s)
     assert rows["mu at mesh-in"].ours == fp.mu_mesh_in and rows["mu at mesh-out"].ours == fp.mu_mesh_out

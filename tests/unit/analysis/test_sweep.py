@@ -22,6 +22,7 @@ paper's Table 7 sweep), omega 0.8 ... 1.6, 60 transient and 24 sampled periods.
 
 from __future__ import annotations
 
+import concurrent.futures
 import dataclasses
 import math
 
@@ -186,6 +187,9 @@ def test_transitions_report_impacts_per_cycle_and_the_impact_zone():
     assert ("boundary impact zone", 0.35) in kinds
     zone = next(t for t in found if t["kind"] == "boundary impact zone")
     assert (zone["from"], zone["to"]) == ("double-tooth zone", "single-tooth zone")
+    both = dataclasses.replace(r, double_zone_share=np.array([1.0, 0.5, 0.5, np.nan]))
+    zones = [(t["from"], t["to"]) for t in transitions(both) if t["kind"] == "boundary impact zone"]
+    assert zones == [("double-tooth zone", "both zones")]          # none (NaN: no impacts) is no change
 
 
 def test_meshing_state_fractions_sum_to_one_and_see_the_contact():
@@ -198,18 +202,21 @@ def test_meshing_state_fractions_sum_to_one_and_see_the_contact():
     assert r.state_fractions[0, 1] > 0.0           # load 0.05: some disengagement
 
 
-def test_a_sweep_row_is_what_its_simulation_gives():
+@pytest.mark.parametrize("load, error, damping, back", [(0.1, 0.2, 0.15, False), (0.05, 0.3, 0.1, True)],
+                         ids=["surface-only", "both-boundaries"])
+def test_a_sweep_row_is_what_its_simulation_gives(load, error, damping, back):
     """Each row of a sweep, recomputed here from the raw simulation of that value: the
     Poincare points of the sampled periods, the boundary impacts of the sampled periods per
     period, the share of them whose mesh phase tau / T mod 1 lies in the double-tooth zone
     [0, eps_alpha - 1), the meshing-state fractions of the samples, and the top Lyapunov
-    exponent of top_lyapunov over the sampled periods from the first sampled state."""
+    exponent of top_lyapunov over the sampled periods from the first sampled state. At
+    two operating points, the second with tooth-back impacts as well."""
     from geardyn.analysis.lyapunov import top_lyapunov
     from geardyn.dynamics import _kernels as K
     from geardyn.dynamics.simulate import Contact, Integration, simulate
 
     model = ImpactModel()
-    base = DimensionlessParameters(load=0.1, omega=1.2, damping=0.15, error=0.2, restitution=0.555)
+    base = DimensionlessParameters(load=load, omega=1.2, damping=damping, error=error, restitution=0.555)
     transient, samples = 80, 24
     row = sweep(model, base, "omega", [1.2], transient=transient, samples=samples, lyapunov=True)[0]
     settings = Integration(rtol=1e-9, atol=1e-11)                     # the sweep's default
@@ -219,6 +226,7 @@ def test_a_sweep_row_is_what_its_simulation_gives():
     times, kinds = tr.impacts["time"], tr.impacts["kind"]
     boundary = np.isin(kinds, (K.SURFACE_BOUNDARY, K.BACK_BOUNDARY)) & (times >= transient * base.period)
     assert boundary.sum() >= samples // 2                             # boundary impacts in most periods
+    assert (kinds[boundary] == K.BACK_BOUNDARY).any() == back
     assert row.impacts_per_period[0] == boundary.sum() / samples
     phase = np.mod(times[boundary] / base.period, 1.0)
     share = np.mean(phase < model.excitation.double_zone_fraction)
@@ -283,3 +291,66 @@ def test_a_worker_ends_when_its_parent_is_gone(tmp_path):
         time.sleep(0.1)
     else:
         pytest.fail(f"the child {child} outlived its parent by 5 s")
+
+
+class _Recording(concurrent.futures.ThreadPoolExecutor):
+    """An executor that counts the tasks sent to it."""
+
+    def __init__(self):
+        super().__init__(max_workers=2)
+        self.submitted = 0
+
+    def submit(self, *args, **kwargs):
+        self.submitted += 1
+        return super().submit(*args, **kwargs)
+
+
+def test_tasks_go_to_the_executor_and_progress_counts_every_value(serial):
+    done = []
+    with _Recording() as pool:
+        (result,) = sweep(MODEL, BASE, "omega", VALUES, lyapunov=True, executor=pool, chunk_size=5,
+                          progress=done.append, **RUN)
+    assert pool.submitted == 3                                       # 12 values in chunks of 5
+    assert sorted(done) == [2, 5, 5]
+    _assert_same(serial, result)
+
+
+def test_local_workers_are_a_process_pool_that_ends_with_its_parent():
+    pool, own = sweep_module._executor(2)
+    try:
+        assert isinstance(pool, concurrent.futures.ProcessPoolExecutor) and own
+        assert pool._initializer is sweep_module._end_with_parent
+    finally:
+        pool.shutdown()
+    assert sweep_module._executor(1) == (None, True)
+    assert sweep_module._executor(None) == (None, False)
+    with pytest.raises(InvalidParameter) as info:
+        sweep_module._executor(sweep_module.MAX_WORKERS + 1)
+    assert info.value.field == "workers"
+
+
+def test_a_stored_sweep_resumes_without_recomputing(monkeypatch, tmp_path, serial):
+    """With a store, a second run of the same sweep reads every chunk back (no integration)
+    and gives the same result; another sweep (other x0) is refused there."""
+    store = tmp_path / "sweep.zarr"
+    (first,) = sweep(MODEL, BASE, "omega", VALUES, lyapunov=True, chunk_size=5, store=store, **RUN)
+    _assert_same(serial, first)
+    monkeypatch.setattr(sweep_module, "simulate", _no_work)
+    done = []
+    (again,) = sweep(MODEL, BASE, "omega", VALUES, lyapunov=True, chunk_size=5, store=store, progress=done.append,
+                     **RUN)
+    _assert_same(serial, again)
+    assert sorted(done) == [2, 5, 5]
+    with pytest.raises(InvalidParameter, match="different sweep"):
+        sweep(MODEL, BASE, "omega", VALUES, lyapunov=True, chunk_size=5, store=store, x0=(0.1, 0.0), **RUN)
+    with pytest.raises(InvalidParameter, match="different sweep"):
+        sweep(MODEL, dataclasses.replace(BASE, load=0.11), "omega", VALUES, lyapunov=True, chunk_size=5,
+              store=store, **RUN)
+
+
+def test_a_continuation_both_ways_counts_twice_against_the_budget(monkeypatch):
+    monkeypatch.setattr(sweep_module, "simulate", _no_work)
+    monkeypatch.setattr(sweep_module, "MAX_POINTS", 2 * 12 * 24 - 1)
+    sweep_module._validate(BASE, {"omega": VALUES}, 60, 24, (0.0, 0.0))          # 12 x 24 fits
+    with pytest.raises(InvalidParameter, match="Poincare points"):
+        sweep(MODEL, BASE, "omega", VALUES, continuation="both", **RUN)        # 2 x 12 x 24 does not

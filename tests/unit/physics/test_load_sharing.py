@@ -38,6 +38,7 @@ def test_paper_share_at_the_key_points_and_its_one_sided_limits(pair):
 def test_stiffness_rule_is_the_mesh_stiffness_share(pair):
     ls = load_sharing(pair, samples=64, rule="stiffness")
     ms = mesh_stiffness(pair, samples=64)
+    assert ls.rule is LoadSharingRule.STIFFNESS
     np.testing.assert_array_equal(ls.shares, ms.load_share)
     f = MeshGeometry(pair).double_zone_fraction
     double = ls.phase < f

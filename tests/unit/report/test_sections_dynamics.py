@@ -4,6 +4,8 @@ check says what its evidence shows. References: report_section_helpers.py."""
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 from report_section_helpers import (
@@ -20,6 +22,7 @@ from geardyn.dynamics.simulate import simulate
 from geardyn.dynamics.steady_state import (
     boundary_impacts,
     detect_period,
+    motion_type,
     steady_state_cycles,
 )
 from geardyn.parameters.calibration import calibrate
@@ -54,6 +57,14 @@ def test_cases_rows_are_the_runs_of_the_paper_parameters(pair):
         assert rows[f"{label}: top Lyapunov exponent, two trajectories"].ours == pytest.approx(both.benettin, rel=1e-12)
         assert rows[f"{label}: top Lyapunov exponent, saltation matrices"].ours == pytest.approx(both.saltation,
                                                                                                    rel=1e-12)
+    # "both systems show" the paper's motion: the same period, or for chaos no period
+    for i, (name, paper) in enumerate(zip(PUB["cases"]["names"], PUB["cases"]["motion"])):
+        found = [motion_type(tr, detect_period(tr.poincare[transient:])) for tr in
+                 (simulate(m, _case(i, e), periods=periods, transient=transient)
+                  for m in (ImpactModel(), ImpactFreeModel()))]
+        want = paper.split(" ")[0]
+        agree = all(f.split(" ")[0] == want or (want == "chaos" and f.startswith("non-periodic")) for f in found)
+        assert checks_of(s)[f"{name}: both systems show {paper}"] == agree, (name, found)
     assert "F = 0.08, omega = 1.2, xi = 0.5, eps = 0.12, D = 1" in s.figures[1].caption
     assert f"e = {e:.4f}" in s.text and "20 transient + 10 sampled" in s.text
 
@@ -74,6 +85,8 @@ def test_transient_rows_are_the_steady_state_of_case_1(pair):
     assert rows["pinion rotations to the steady state"].paper == t["pinion_rotations"]
     r = rows["consecutive tooth surface boundary impacts in the transient"]
     assert (r.ours, r.paper) == (float(boundary_impacts(tr).longest_run["surface"]), t["consecutive_surface_impacts"])
+    low = simulate(ImpactModel(), dataclasses.replace(_case(0, e), damping=0.02), periods=periods, transient=0)
+    assert rows["the same with xi = 0.02"].ours == boundary_impacts(low).longest_run["surface"]
     d = PUB["damping_impacts"]
     runs = [rows[f"consecutive surface boundary impacts at xi = {xi:g}"] for xi in d["damping"]]
     assert [r.paper for r in runs] == d["consecutive_impacts"]

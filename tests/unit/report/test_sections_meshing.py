@@ -91,6 +91,8 @@ def test_stiffness_rows_are_the_zone_means(pair):
     assert checks_of(s) == {
         "With the coupling of adjacent teeth the double-tooth stiffness decreases noticeably": (d0 - d1) / d0 > 0.02,
         "With the coupling of adjacent teeth the single-tooth stiffness is unchanged": abs(s1 - s0) / s0 < 0.005}
+    assert [c.evidence for c in s.checks] == [f"double-zone mean {100 * (d1 - d0) / d0:+.2f}%",
+                                              f"single-zone mean {100 * (s1 - s0) / s0:+.3f}%"]
     assert len(s.figures) == 2
 
 

@@ -121,6 +121,11 @@ def test_state_is_bit_identical_to_simulate_and_to_the_benettin_reference():
     assert run.status == 0
     assert np.array_equal(run.poincare, tr.poincare)
     assert np.array_equal(run.poincare_contact, tr.poincare_contact)
+    # the same integration: the same steps (the variational run counts them for the whole run)
+    assert (run.counts["steps"], run.counts["rejected"]) == (tr.counts["steps"], tr.counts["rejected"])
+    assert run.counts["evaluations"] >= tr.counts["evaluations"] > 0
+    assert set(run.counts) == {"steps", "rejected", "evaluations", "rebounds", "entries", "sticks", "kinks",
+                               "contact_exits", "grazing"}
     # restart=True: the reference trajectory of top_lyapunov (advance period by period)
     run = variational_run(model, CASE3, periods=20, transient=30, restart=True)
     a = model.kernel_arguments(CASE3)

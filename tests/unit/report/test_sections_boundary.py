@@ -59,8 +59,18 @@ def test_table6_rows_and_checks_are_the_boundary_statistics(pair):
         assert row.ours == th[1] or (math.isnan(row.ours) and (th is None or not math.isfinite(th[0])))
         statement = f"Table 6, {name}: {t6['conditions'][1]} -> {t6[f'tooth_{key}'][1]}"
         assert checks_of(s)[statement] == (th is not None and math.isfinite(th[0]))
+        if th is not None and math.isfinite(th[0]):
+            evidence = next(c.evidence for c in s.checks if c.statement == statement)
+            assert evidence.startswith(f"impacts at {int((load[key]['count'] > 0).sum())} of 26 loads")
+    error = boundary_sweep(ImpactModel(), DimensionlessParameters(backlash=1.0, restitution=e, **b6.ERROR_BASE),
+                           "error", np.linspace(*b6.ERROR_RANGE, 21), periods=100, transient=300)
+    quarter = error.values <= 0.1 + 1e-12, error.values >= 0.3 - 1e-12          # 6 values each
+    assert [int(q.sum()) for q in quarter] == [6, 6]
     small, large = rows["tooth surface: largest F_max at eps <= 0.1 (F 0.1, omega 1.2, xi 0.1)"], \
         rows["tooth surface: largest F_max at eps >= 0.3"]
+    assert (small.ours, large.ours) == tuple(float(error["surface"]["force_max"][q].max()) for q in quarter)
+    back = error["back"]["per_period"]
+    assert rows["tooth back: impacts per period at eps >= 0.3 (mean)"].ours == float(back[quarter[1]].mean())
     assert checks_of(s)[f"Table 6, tooth surface: {t6['conditions'][2]} -> {t6['tooth_surface'][2]}"] == (
         large.ours > 0 and small.ours <= 0.5 * large.ours)
     for key, name in b6.NAMES.items():
@@ -69,3 +79,42 @@ def test_table6_rows_and_checks_are_the_boundary_statistics(pair):
         statement = f"Table 6, {name}: {t6['conditions'][3]} -> {t6[f'tooth_{key}'][3]}"
         assert checks_of(s)[statement] == all(math.isfinite(r) and r > 0 for r in rs)
     assert len(s.figures) == 1
+
+
+def test_table6_figure_draws_each_impact_and_the_critical_load(monkeypatch):
+    """The figure of Table 6 on a synthetic sweep: per boundary (columns) and sweep (rows)
+    the collision force and F_max of every impact, the largest F_max per value, the
+    critical load where there is one (load sweep only), "no impacts" where none."""
+    from matplotlib.text import Text
+
+    from geardyn.analysis.boundary import BoundarySweep
+    from geardyn.report import boundary as b6
+
+    values = np.array([0.0, 1.0, 2.0])
+    impacts = {"surface": {"index": np.array([0, 0, 1]), "collision": np.array([0.5, 0.7, 0.2]),
+                           "force": np.array([1.0, 1.4, 0.4])},
+               "back": {"index": np.zeros(0, int), "collision": np.zeros(0), "force": np.zeros(0)}}
+    stats = {"surface": {"force_max": np.array([1.4, 0.4, 0.0]), "count": np.array([2, 1, 0])},
+             "back": {"force_max": np.zeros(3), "count": np.zeros(3, int)}}
+    sweep = BoundarySweep("load", values, np.zeros(3, int), stats, impacts, 10, 10)
+    drawn = {}
+    monkeypatch.setattr(b6, "png_bytes", lambda fig: drawn.setdefault("fig", fig) and b"\x89PNG\r\n\x1a\n")
+    b6._figure(sweep, sweep, {"surface": (1.0, 2.0), "back": None})
+    axes = np.array(drawn["fig"].axes).reshape(2, 2)
+    for row, xlabel in enumerate(("load F", "transmission error eps")):
+        for col, name in enumerate(("tooth surface", "tooth back")):
+            ax = axes[row, col]
+            assert (ax.get_xlabel(), ax.get_ylabel(), ax.get_title()) == (xlabel, "dimensionless force",
+                                                                           f"{name} boundary")
+            lines = ax.get_lines()
+            critical = row == 0 and col == 0
+            assert len(lines) == 3 + critical
+            collision, force, largest = lines[:3]
+            np.testing.assert_array_equal(collision.get_xdata(), values[impacts[("surface", "back")[col]]["index"]])
+            np.testing.assert_array_equal(force.get_ydata(), impacts[("surface", "back")[col]]["force"])
+            np.testing.assert_array_equal(largest.get_ydata(), stats[("surface", "back")[col]]["force_max"])
+            if critical:
+                assert list(lines[3].get_xdata()) == [2.0, 2.0]
+            notes = [t.get_text() for t in ax.get_children() if isinstance(t, Text) and t.get_text() == "no impacts"]
+            assert notes == ([] if col == 0 else ["no impacts"])
+            assert (ax.get_legend() is not None) == (row == 0 and col == 1)

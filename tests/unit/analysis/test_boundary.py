@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import warnings
 
 import numpy as np
 import pytest
@@ -137,9 +138,14 @@ def test_impact_free_model_has_no_boundary_impacts(light_fast):
     assert all(s[name]["count"] == 0 for name in BOUNDARIES)
 
 
-def test_log_overflow_warns(light_fast):
+def test_log_overflow_warns_and_a_complete_log_does_not(light_fast):
     with pytest.warns(GeardynWarning, match="impact log overflowed"):
         boundary_impact_statistics(MODEL, light_fast, **RUN, integration=Integration(log_capacity=1))
+    tr = simulate(MODEL, light_fast, **RUN)
+    assert tr.counts["impacts"] == tr.counts["impacts_logged"] > 0
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", GeardynWarning)
+        trajectory_statistics(tr)
 
 
 # --- F_max and the approach velocity --------------------------------------------------------
@@ -215,6 +221,15 @@ def test_pearson_agrees_with_numpy_and_handles_degenerate_samples():
     assert math.isnan(pearson([1.0], [2.0]))
     assert math.isnan(pearson([1.0, 1.0, 1.0], [1.0, 2.0, 3.0]))
     assert math.isnan(pearson([], []))
+    # constant up to round-off at a large magnitude is constant (1e8 and its next float),
+    # whatever the magnitude of the other sample
+    ulp = np.spacing(1e8)
+    assert math.isnan(pearson([1e8, 1e8 + ulp, 1e8], [1.0, 2.0, 3.0]))
+    assert math.isnan(pearson([1.0, 2.0, 3.0], [1e8, 1e8 + ulp, 1e8]))
+    with pytest.raises(InvalidParameter):
+        pearson([1.0, 2.0, 3.0], [1.0, 2.0])
+    with pytest.raises(InvalidParameter):
+        pearson(np.ones((2, 2)), np.ones((2, 2)))
 
 
 def test_heavy_load_suppresses_boundary_impacts(light_fast):

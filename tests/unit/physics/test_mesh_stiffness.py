@@ -23,6 +23,7 @@ from geardyn.physics.mesh_stiffness import (
     FaceWidthRule,
     hertz_stiffness,
     mesh_stiffness,
+    stiffness_at,
     uniform_phase,
 )
 from geardyn.physics.meshing import MeshGeometry
@@ -256,3 +257,14 @@ def test_thin_rim_coupling_warns(pair):
     thin = dataclasses.replace(pair, pinion=dataclasses.replace(gear, name="pinion"), gear=gear)
     with pytest.warns(GeardynWarning, match="rim depth"):
         mesh_stiffness(thin, samples=SAMPLES)
+
+
+def test_stiffness_at_is_the_mesh_stiffness_at_its_phases(pair):
+    """stiffness_at (the tabulation of k(t)) at the phases of mesh_stiffness gives its total,
+    with the same defaults (coupling of adjacent teeth on)."""
+    for coupling in (True, False):
+        ms = mesh_stiffness(pair, samples=40, coupling=coupling)
+        np.testing.assert_allclose(stiffness_at(pair, ms.phase, coupling=coupling), ms.total, rtol=1e-12)
+    np.testing.assert_array_equal(stiffness_at(pair, ms.phase[:5].reshape(5, 1)).ravel(),
+                                  stiffness_at(pair, ms.phase[:5], coupling=True))
+    assert not np.allclose(stiffness_at(pair, ms.phase), ms.total)              # the default couples

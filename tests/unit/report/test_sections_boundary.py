@@ -70,6 +70,8 @@ def test_table6_rows_and_checks_are_the_boundary_statistics(pair):
         rows["tooth surface: largest F_max at eps >= 0.3"]
     assert (small.ours, large.ours) == tuple(float(error["surface"]["force_max"][q].max()) for q in quarter)
     back = error["back"]["per_period"]
+    first = rows["tooth back: smallest transmission error with back impacts (F 0.1, omega 1.2, xi 0.1)"]
+    assert (first.ours, first.unit) == (float(error.values[back > 0].min()), "eps")
     assert rows["tooth back: impacts per period at eps >= 0.3 (mean)"].ours == float(back[quarter[1]].mean())
     assert checks_of(s)[f"Table 6, tooth surface: {t6['conditions'][2]} -> {t6['tooth_surface'][2]}"] == (
         large.ours > 0 and small.ours <= 0.5 * large.ours)

@@ -271,6 +271,7 @@ def test_a_worker_ends_when_its_parent_is_gone(tmp_path):
     """_end_with_parent in a forked child of a short-lived parent: the child, which would
     sleep for a minute, is gone (or a zombie awaiting its reaper) within 5 s of the
     parent's exit."""
+    import os
     import subprocess
     import sys
     import time
@@ -278,8 +279,9 @@ def test_a_worker_ends_when_its_parent_is_gone(tmp_path):
 
     code = ("import os, time\nfrom geardyn.analysis.sweep import _end_with_parent\npid = os.fork()\n"
             "if pid == 0:\n    _end_with_parent()\n    time.sleep(60)\n    os._exit(0)\nprint(pid, flush=True)\n")
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(sys.path)}          # this test's geardyn
     child = int(subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60,
-                               check=True).stdout)
+                               check=True, env=env).stdout)
     stat = Path(f"/proc/{child}/stat")
     deadline = time.monotonic() + 5
     while time.monotonic() < deadline:

@@ -124,8 +124,8 @@ def test_comparison_points_at_the_periods_where_the_methods_differ():
     """Periods ranked by |Benettin growth - saltation ln R11| over the periods both have."""
     c = LyapunovComparison(benettin=0.2, saltation=0.25, second=-1.0,
                            benettin_growth=np.array([0.1, 0.5, 0.2, 0.9]),
-                           saltation_growth=np.array([[0.1, -1], [0.0, -1], [0.25, -1], [0.2, -1], [9.0, -1]]),
+                           saltation_growth=np.array([[0.1, -1], [-0.4, -1], [0.25, -1], [0.2, -1], [9.0, -1]]),
                            status=0, period=5.2)
     assert c.difference == pytest.approx(0.05)
-    assert c.worst_periods(2).tolist() == [3, 1]
-    assert c.worst_periods().tolist() == [3, 1, 2, 0]         # only the four periods both methods have
+    assert c.worst_periods(2).tolist() == [1, 3]              # |differences| 0, 0.9, 0.05, 0.7
+    assert c.worst_periods().tolist() == [1, 3, 2, 0]         # only the four periods both methods have

@@ -68,19 +68,21 @@ def _result(vary, values, period, tle):
                        state_fractions=np.zeros((n, 3)), direction="fixed")
 
 
-def _statements(monkeypatch, pair, impact_chaos_until, free_chaos_until, heavy_chaotic, damping_tail_periodic):
+def _statements(monkeypatch, pair, impact_chaos_until, free_chaos_until, heavy_chaotic, damping_tail_periodic,
+                impact_chaos_from=0):
     """statement_checks on synthetic sweeps of 10 values: chaos (period -1, exponent 0.05)
-    up to the given index of the load sweep, period 1 after; the F = 0.3 sweep it asks for
-    is answered with or without a chaotic value."""
+    from and up to the given indices of the load sweep, period 1 elsewhere; the F = 0.3
+    sweep it asks for is answered with or without a chaotic value."""
     loads = np.linspace(0.0, 0.2, 10)
 
-    def load_sweep(until):
-        return _result("load", loads, [-1 if i <= until else 1 for i in range(10)],
-                       [0.05 if i <= until else -0.1 for i in range(10)])
+    def load_sweep(until, start=0):
+        chaos = [start <= i <= until for i in range(10)]
+        return _result("load", loads, [-1 if c else 1 for c in chaos], [0.05 if c else -0.1 for c in chaos])
 
     damping = _result("damping", np.linspace(0, 1, 10), [1] * 9 + [1 if damping_tail_periodic else -1], [-0.1] * 10)
     runs = {"table7": {"impact": _result("omega", np.linspace(0.5, 2.5, 10), [-1] * 10, [0.05] * 10)},
-            "table8": {"impact": load_sweep(impact_chaos_until), "impact-free": load_sweep(free_chaos_until)},
+            "table8": {"impact": load_sweep(impact_chaos_until, impact_chaos_from),
+                       "impact-free": load_sweep(free_chaos_until)},
             "table9": {"impact": damping}}
     asked = {}
 
@@ -92,6 +94,7 @@ def _statements(monkeypatch, pair, impact_chaos_until, free_chaos_until, heavy_c
     monkeypatch.setattr(bif, "sweep", fake_sweep)
     s = bif.statement_checks(pair, runs, 10, 30, 12, 1)
     assert_presentable(s)
+    assert s.key == "statements" and s.rows == []
     return [c.confirmed for c in s.checks], asked
 
 
@@ -107,6 +110,9 @@ def test_statements_are_confirmed_exactly_when_the_sweeps_show_them(monkeypatch,
     # chaos reaching into the last fifth of the load range: the impact system is not periodic there
     confirmed, _ = _statements(monkeypatch, pair, 8, 1, False, True)
     assert confirmed[0] is False and confirmed[2] is True
+    # "from chaotic": chaos in the lowest third of the loads (values 0, 1, 2 of 10)
+    assert _statements(monkeypatch, pair, 2, 1, False, True, impact_chaos_from=2)[0][0] is True
+    assert _statements(monkeypatch, pair, 3, 1, False, True, impact_chaos_from=3)[0][0] is False
 
 
 @pytest.mark.parametrize("quick, sizes", [(True, (40, 200, 60, 2)), (False, (160, 300, 100, 2))])

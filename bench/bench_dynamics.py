@@ -35,7 +35,8 @@ from geardyn.dynamics.models import (
     StiffnessModel,
 )
 from geardyn.dynamics.reference import reference_poincare
-from geardyn.dynamics.simulate import Integration, Status, simulate
+from geardyn.dynamics.codes import Status
+from geardyn.dynamics.simulate import Integration, simulate
 from geardyn.parameters.dimensionless import DimensionlessParameters
 from geardyn.physics.errors import GeardynWarning
 

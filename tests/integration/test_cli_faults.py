@@ -165,7 +165,7 @@ def test_a_failed_point_is_data_and_the_sweep_goes_on(tmp_path):
     """x0 = 1e300 makes every point of a sweep diverge at once: recorded, not fatal."""
     from geardyn.analysis.sweep import sweep
     from geardyn.dynamics.models import ImpactModel
-    from geardyn.dynamics.simulate import Status
+    from geardyn.dynamics.codes import Status
     from geardyn.parameters.dimensionless import DimensionlessParameters
 
     base = DimensionlessParameters(load=0.1, omega=1.2, damping=0.15, error=0.2, restitution=0.555)

@@ -35,11 +35,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from geardyn.dynamics import _kernels as K
+from geardyn.dynamics.codes import ImpactKind, Status
 from geardyn.dynamics.models import ImpactFreeModel, ImpactModel
 from geardyn.dynamics.simulate import (
     Integration,
-    Status,
     Trajectory,
     check_count,
     check_state,
@@ -49,7 +48,7 @@ from geardyn.parameters.dimensionless import DimensionlessParameters
 from geardyn.physics.errors import GeardynWarning, InvalidParameter
 
 #: The two boundaries and their impact-log kinds.
-BOUNDARIES = {"surface": K.SURFACE_BOUNDARY, "back": K.BACK_BOUNDARY}
+BOUNDARIES = {"surface": ImpactKind.SURFACE_BOUNDARY, "back": ImpactKind.BACK_BOUNDARY}
 #: The scalar statistics of one boundary (keys of the per-boundary dicts).
 STATISTICS = ("count", "per_period", "collision_mean", "collision_max", "force_mean", "force_max")
 SWEEPABLE = tuple(f.name for f in dataclasses.fields(DimensionlessParameters))

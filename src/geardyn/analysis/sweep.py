@@ -27,8 +27,8 @@ import numpy as np
 
 from geardyn.analysis.lyapunov import top_lyapunov
 from geardyn.analysis.store import ChunkStore
-from geardyn.dynamics import _kernels as K
-from geardyn.dynamics.simulate import Contact, Integration, Model, Status, check_state, simulate
+from geardyn.dynamics.codes import Contact, ImpactKind, Status
+from geardyn.dynamics.simulate import Integration, Model, check_state, simulate
 from geardyn.dynamics.steady_state import boundary_impacts, detect_period
 from geardyn.parameters.dimensionless import DimensionlessParameters
 from geardyn.physics.errors import InvalidParameter, check_count
@@ -48,8 +48,8 @@ class SweepResult:
     """Per value: Poincare points (n, samples, 2), period (-1: none found), top Lyapunov
     exponent (NaN when not computed), kernel status, boundary impacts per sampled period,
     the share of those impacts that fall in the double-tooth zone (NaN: none), and the
-    fractions of the sampled time in tooth surface meshing, disengagement and tooth back
-    contact (n, 3)."""
+    fractions of the sampled time in each contact mode, in the order of ``codes.Contact``
+    (disengagement, tooth surface meshing, tooth back contact) (n, 3)."""
 
     vary: str
     values: np.ndarray
@@ -75,11 +75,11 @@ def _one(model: Model, params: DimensionlessParameters, x0, transient: int, samp
         tle, _ = top_lyapunov(model, params, periods=samples, transient=0, x0=tuple(tr.poincare[transient]),
                               integration=integration)
     per_period = (impacts.count["surface"] + impacts.count["back"]) / samples
-    boundary = np.isin(tr.impacts["kind"], (K.SURFACE_BOUNDARY, K.BACK_BOUNDARY)) & (
+    boundary = np.isin(tr.impacts["kind"], (ImpactKind.SURFACE_BOUNDARY, ImpactKind.BACK_BOUNDARY)) & (
         tr.impacts["time"] >= transient * params.period)
     phase = (tr.impacts["time"][boundary] / params.period) % 1.0
     double_share = float(np.mean(phase < model.excitation.double_zone_fraction)) if phase.size else math.nan
-    fractions = (np.array([np.mean(tr.contact == c) for c in (Contact.SURFACE, Contact.FREE, Contact.BACK)])
+    fractions = (np.array([np.mean(tr.contact == c) for c in Contact])
                  if tr.contact.size else np.full(3, math.nan))     # a run that failed before its samples
     return (points, -1 if period is None else period, tle, int(tr.status), per_period, double_share, fractions,
             tuple(tr.poincare[-1]))
@@ -233,7 +233,7 @@ def sweep(model: Model, base: DimensionlessParameters, vary: str, values: Sequen
 class MapResult:
     """A 2-D map over ``axes`` (two (name, values) pairs): period (-1: none), top Lyapunov
     exponent, status, boundary impacts per period on the grid (len(values1), len(values2))
-    and the meshing-state fractions (surface, disengaged, back) on it (..., 3)."""
+    and the fractions of the contact modes (``codes.Contact`` order) on it (..., 3)."""
 
     axes: tuple[tuple[str, np.ndarray], tuple[str, np.ndarray]]
     period: np.ndarray

@@ -20,8 +20,8 @@ studies). Optionally the kernel also carries the tangent matrix of the variation
 * ends chattering: a rebound slower than ``chatter_velocity`` makes the teeth stick
   (enter contact with x' = 0); and returns a status instead of looping (step budget).
 
-State: x, v = x' and the contact mode (FREE, SURFACE, BACK). Only ``math`` and
-``numpy`` are used here.
+State: x, v = x' and the contact mode (DISENGAGED, SURFACE, BACK of ``codes.Contact``). Only ``math``,
+``numpy`` and the integer codes are used here.
 """
 
 import math
@@ -29,12 +29,14 @@ import math
 import numpy as np
 
 from geardyn.dynamics._jit import jit, jit_inline
+from geardyn.dynamics.codes import Contact, ImpactKind, ModelKind, Outcome, Status
 
-OK, MAX_STEPS, DIVERGED, STEP_UNDERFLOW = 0, 1, 2, 3
-FREE, SURFACE, BACK = 0, 1, 2
-IMPACT_FREE = 0
-REBOUND, ENTER, STICK, PULSE_IN_CONTACT, PULSE_DISENGAGED = 0, 1, 2, 3, 4
-SURFACE_BOUNDARY, BACK_BOUNDARY = 4, 5
+# the codes of geardyn.dynamics.codes as plain ints (compile-time constants for numba)
+OK, MAX_STEPS, DIVERGED, STEP_UNDERFLOW = (int(c) for c in Status)
+DISENGAGED, SURFACE, BACK = (int(c) for c in Contact)
+IMPACT_FREE = int(ModelKind.IMPACT_FREE)
+REBOUND, ENTER, STICK, PULSE_IN_CONTACT, PULSE_DISENGAGED = (int(c) for c in Outcome)
+SURFACE_BOUNDARY, BACK_BOUNDARY = int(ImpactKind.SURFACE_BOUNDARY), int(ImpactKind.BACK_BOUNDARY)
 # indices of the counts array
 C_STEPS, C_REJECTED, C_LOG, C_MAX_RUN, C_STICKS, C_EVALS = 0, 1, 2, 3, 4, 5
 # indices of the events array (state events of the sampled periods) and of the sums array
@@ -75,7 +77,7 @@ def _pair_forces(t, x, v, mode, t_start, period, seg_a, seg_b, coef, length, seg
         sign = 0.0
     if model == IMPACT_FREE:
         return kbar * fx, 0.0
-    if mode == FREE:
+    if mode == DISENGAGED:
         return 0.0, 0.0
     elastic = kbar * fx + xi * v
     f0 = _cheb(coef, seg, 3, length[seg, 3], u) * _cheb(coef, seg, 1, length[seg, 1], u) * elastic
@@ -100,7 +102,7 @@ def _accel(t, x, v, mode, t_start, period, seg_a, seg_b, coef, length, seg, puls
     f0, f1 = _pair_forces(t, x, v, mode, t_start, period, seg_a, seg_b, coef, length, seg, pulses, active,
                           model, load, xi, backlash)
     acc = excitation - f0 - f1
-    if model == IMPACT_FREE or (mode == FREE and damp_free):
+    if model == IMPACT_FREE or (mode == DISENGAGED and damp_free):
         acc -= xi * v
     return acc
 
@@ -268,7 +270,7 @@ def _boundary_impact(t, v, boundary, t_start, period, seg_a, seg_b, coef, length
     # so a chattering sequence could not resolve its flights: it ends in contact
     floor = math.sqrt(2.0 * abs(excitation) * 64.0 * 2.220446049250313e-16 * max(1.0, abs(boundary)))
     if rebound and restitution * abs(v) > max(chatter_velocity, floor):
-        return -restitution * v, FREE, REBOUND, kind, f_max
+        return -restitution * v, DISENGAGED, REBOUND, kind, f_max
     if rebound:
         return 0.0, contact, STICK, kind, f_max
     return restitution * v, contact, ENTER, kind, f_max
@@ -282,8 +284,8 @@ def _jacobian(t, mode, t_start, period, seg_a, seg_b, coef, length, seg, model, 
     u = min(1.0, max(-1.0, u))
     kbar = _cheb(coef, seg, 0, length[seg, 0], u)
     if model == IMPACT_FREE:
-        return (0.0 if mode == FREE else kbar), xi
-    if mode == FREE:
+        return (0.0 if mode == DISENGAGED else kbar), xi
+    if mode == DISENGAGED:
         return 0.0, (xi if damp_free else 0.0)
     s = (_cheb(coef, seg, 3, length[seg, 3], u) * _cheb(coef, seg, 1, length[seg, 1], u)
          + _cheb(coef, seg, 4, length[seg, 4], u) * _cheb(coef, seg, 2, length[seg, 2], u))
@@ -419,7 +421,7 @@ def integrate(model, load, omega, xi, error, backlash, restitution, hysteresis, 
                         log[n_log, 1] = pulses[p, 4]
                         log[n_log, 2] = v
                         log[n_log, 3] = load * pulses[p, 2]
-                        log[n_log, 4] = PULSE_DISENGAGED if mode == FREE else PULSE_IN_CONTACT
+                        log[n_log, 4] = PULSE_DISENGAGED if mode == DISENGAGED else PULSE_IN_CONTACT
                     n_log += 1
             t = ta
             a0 = _accel(t, x, v, mode, t_start, period, seg_a, seg_b, coef, length, seg, pulses, active,
@@ -467,7 +469,7 @@ def integrate(model, load, omega, xi, error, backlash, restitution, hysteresis, 
                 if theta > 0.0:
                     # re-integrate to the event, then polish the crossing with Newton steps
                     side = _outside(_hermite(x, v, x1, v1, hs, theta)[0], mode, backlash)
-                    if mode == BACK or (mode == FREE and side < 0):
+                    if mode == BACK or (mode == DISENGAGED and side < 0):
                         boundary = -backlash
                     dt = theta * hs
                     xe, ve = _rk4(t, x, v, a0, dt, mode, t_start, period, seg_a, seg_b, coef, length, seg,
@@ -538,14 +540,14 @@ def integrate(model, load, omega, xi, error, backlash, restitution, hysteresis, 
                 x, v, a0 = x1, v1, a1
                 if theta > 0.0:
                     v_minus, a_minus = v, a0
-                    if model == IMPACT_FREE or mode != FREE:
+                    if model == IMPACT_FREE or mode != DISENGAGED:
                         # a kink of f(x), or leaving contact: no state reset
                         what = E_KINKS if model == IMPACT_FREE else E_LEAVES
                         r = 1.0
-                        if mode == FREE:
+                        if mode == DISENGAGED:
                             mode = SURFACE if boundary > 0 else BACK
                         else:
-                            mode = FREE
+                            mode = DISENGAGED
                     else:
                         v_in = v
                         v, mode, outcome, kind, f_max = _boundary_impact(

@@ -37,6 +37,7 @@ from geardyn.dynamics.tables import PhaseTables, tabulate
 from geardyn.parameters.dimensionless import DimensionlessParameters
 from geardyn.parameters.paper import PAPER_POWER_W, PAPER_SPEEDS_RPM, table1_pair
 from geardyn.physics.contact import HysteresisLaw
+from geardyn.dynamics.codes import ImpactKind, ModelKind
 from geardyn.physics.errors import InvalidParameter
 from geardyn.physics.friction import contact_conditions
 from geardyn.physics.gear import GearPair
@@ -46,9 +47,6 @@ from geardyn.physics.meshing import MeshGeometry
 from geardyn.physics.operating import OperatingPoint
 from geardyn.physics.switching import SWITCHES, SwitchingReading, switching_impacts
 
-#: Kernel codes of the impact kinds (impact log) and of the models.
-IMPACT_KINDS = ("mesh-in", "double-to-single", "single-to-double", "mesh-out", "surface boundary", "back boundary")
-IMPACT_FREE, WITH_IMPACTS = 0, 1
 
 
 class StiffnessModel(str, enum.Enum):
@@ -151,10 +149,11 @@ def switching_pulses(ex: MeshExcitation, restitution: float, law: HysteresisLaw)
     # double-to-single of the entering pair and mesh-out of the leaving pair at eps - 1
     where = {"mesh_in": (0.0, 0), "single_to_double": (0.0, 1), "double_to_single": (f, 0), "mesh_out": (f, 1)}
     rows = []
-    for kind, (name, _) in enumerate(SWITCHES):
+    for name, _ in SWITCHES:
         imp = cycle.impacts[name]
         start, pair_index = where[name]
-        rows.append((start, imp.impact.duration / period, imp.impact.peak_force / load, pair_index, kind))
+        rows.append((start, imp.impact.duration / period, imp.impact.peak_force / load, pair_index,
+                     ImpactKind[name.upper()]))
     return np.array(rows, dtype=float)
 
 
@@ -187,7 +186,7 @@ class ImpactFreeModel:
 
     def kernel_arguments(self, p: DimensionlessParameters) -> KernelArguments:
         t = phase_tables(self.excitation)
-        return KernelArguments(IMPACT_FREE, p.load, p.omega, p.damping, p.error, p.backlash, p.restitution,
+        return KernelArguments(int(ModelKind.IMPACT_FREE), p.load, p.omega, p.damping, p.error, p.backlash, p.restitution,
                                0.0, 0, True, t.breaks, t.coef, t.length, np.zeros((0, 5)))
 
 
@@ -210,7 +209,7 @@ class ImpactModel:
         t = phase_tables(self.excitation)
         pulses = (switching_pulses(self.excitation, p.restitution, self.hysteresis) if self.switching
                   else np.zeros((0, 5)))
-        return KernelArguments(WITH_IMPACTS, p.load, p.omega, p.damping, p.error, p.backlash, p.restitution,
+        return KernelArguments(int(ModelKind.WITH_IMPACTS), p.load, p.omega, p.damping, p.error, p.backlash, p.restitution,
                                self.hysteresis.factor(p.restitution),
                                0 if self.boundary_rule is BoundaryRule.SYMMETRIC else 1,
                                self.damping_in_backlash, t.breaks, t.coef, t.length, pulses)

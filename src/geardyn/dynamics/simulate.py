@@ -2,40 +2,19 @@
 
 from __future__ import annotations
 
-import enum
 import math
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from geardyn.dynamics import _kernels as K
-from geardyn.dynamics.models import IMPACT_KINDS, ImpactFreeModel, ImpactModel
+from geardyn.dynamics.codes import Contact, ImpactKind, Status
+from geardyn.dynamics.models import ImpactFreeModel, ImpactModel
 from geardyn.parameters.dimensionless import DimensionlessParameters
 from geardyn.physics.errors import InvalidParameter, check_count
 from geardyn.physics.ranges import RELATIVE_TOLERANCE, Range
 
 Model = ImpactFreeModel | ImpactModel
-
-
-class Status(enum.IntEnum):
-    """How a run ended (a failed run is data, not an exception)."""
-
-    OK = K.OK
-    MAX_STEPS = K.MAX_STEPS
-    DIVERGED = K.DIVERGED
-    STEP_UNDERFLOW = K.STEP_UNDERFLOW
-
-
-class Contact(enum.IntEnum):
-    """Contact mode of the kernel: disengaged, tooth surface meshing, tooth back contact."""
-
-    FREE = K.FREE
-    SURFACE = K.SURFACE
-    BACK = K.BACK
-
-
-OUTCOMES = {K.REBOUND: "rebound", K.ENTER: "enter meshing", K.STICK: "stick (chatter ended)",
-            K.PULSE_IN_CONTACT: "pulse in contact", K.PULSE_DISENGAGED: "pulse while disengaged"}
 
 
 #: Ranges of the kernel's tolerances (dimensionless, x and v are of order 1 to 100): rtol
@@ -102,8 +81,9 @@ class Trajectory:
 
 
 def initial_mode(x: float, backlash: float) -> int:
-    """The contact mode of a state at rest in time: surface beyond +D, back below -D, else free."""
-    return K.SURFACE if x > backlash else (K.BACK if x < -backlash else K.FREE)
+    """The contact mode of a state at rest in time: surface beyond +D, back below -D, else disengaged."""
+    mode = Contact.SURFACE if x > backlash else (Contact.BACK if x < -backlash else Contact.DISENGAGED)
+    return int(mode)                                   # a plain int for the kernel
 
 
 def check_state(x0) -> tuple[float, float]:
@@ -148,7 +128,7 @@ def simulate(model: Model, params: DimensionlessParameters, periods: int = 100, 
     impacts = {"time": entries[:, 0], "kind": entries[:, 1].astype(np.int64), "velocity": entries[:, 2],
                "force": entries[:, 3], "outcome": entries[:, 4].astype(np.int64)}
     phase = (out_t[:n] / params.period) % 1.0
-    pairs = np.where(out_mode[:n] == K.FREE, 0, np.where(phase < model.excitation.double_zone_fraction, 2, 1))
+    pairs = np.where(out_mode[:n] == Contact.DISENGAGED, 0, np.where(phase < model.excitation.double_zone_fraction, 2, 1))
     return Trajectory(
         model=model.name, params=params, transient=transient, periods=periods,
         time=out_t[:n], x=out_y[:n, 0], v=out_y[:n, 1], contact=out_mode[:n], pairs=pairs, force=out_force[:n],
@@ -157,4 +137,4 @@ def simulate(model: Model, params: DimensionlessParameters, periods: int = 100, 
                 "impacts_logged": n_log, "impacts": int(counts[K.C_LOG]),
                 "max_consecutive_boundary_impacts": int(counts[K.C_MAX_RUN]),
                 "chatter_sticks": int(counts[K.C_STICKS]), "evaluations": int(counts[K.C_EVALS])},
-        options={"integration": integration, "kinds": IMPACT_KINDS})
+        options={"integration": integration, "kinds": tuple(k.label for k in ImpactKind)})

@@ -14,8 +14,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from geardyn.dynamics import _kernels as K
-from geardyn.dynamics.simulate import Contact, Trajectory
+from geardyn.dynamics.codes import Contact, ImpactKind, Outcome
+from geardyn.dynamics.simulate import Trajectory
 
 
 def detect_period(points: np.ndarray, tol: float = 1e-6, max_period: int = 64, window: int | None = None) -> int | None:
@@ -60,7 +60,7 @@ class BoundaryImpacts:
 def boundary_impacts(tr: Trajectory, start_time: float = -np.inf) -> BoundaryImpacts:
     """Boundary impact statistics from the impact log, for impacts after ``start_time``."""
     imp = tr.impacts
-    names = {K.SURFACE_BOUNDARY: "surface", K.BACK_BOUNDARY: "back"}
+    names = {ImpactKind.SURFACE_BOUNDARY: "surface", ImpactKind.BACK_BOUNDARY: "back"}
     mask = np.isin(imp["kind"], list(names)) & (imp["time"] >= start_time)
     count = {n: 0 for n in names.values()}
     longest = {n: 0 for n in names.values()}
@@ -69,9 +69,9 @@ def boundary_impacts(tr: Trajectory, start_time: float = -np.inf) -> BoundaryImp
     for kind, outcome in zip(imp["kind"][mask], imp["outcome"][mask]):
         name = names[int(kind)]
         count[name] += 1
-        sticks[name] += int(outcome == K.STICK)
+        sticks[name] += int(outcome == Outcome.STICK)
         run = run + 1 if name == current else 1
-        current = name if outcome == K.REBOUND else None
+        current = name if outcome == Outcome.REBOUND else None
         longest[name] = max(longest[name], run)
         if current is None:
             run = 0
@@ -83,7 +83,7 @@ def motion_type(tr: Trajectory, period: int | None) -> str:
     quasi-periodic; the top Lyapunov exponent tells them apart), or the failed status."""
     if tr.status != 0:
         return f"failed ({tr.status.name.lower()})"
-    disengaged = bool(np.any(tr.contact == Contact.FREE))
+    disengaged = bool(np.any(tr.contact == Contact.DISENGAGED))
     back = bool(np.any(tr.contact == Contact.BACK))
     label = f"period-{period}" if period is not None else "non-periodic"
     extras = [text for flag, text in ((disengaged, "disengagement"), (back, "tooth back contact")) if flag]

@@ -11,6 +11,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
+from geardyn.dynamics.codes import Contact, ImpactKind, Outcome, Status, flags
 from geardyn.io.files import write_atomic, write_zarr
 from geardyn.io.outputs import KIND_KEY, Target
 from geardyn.physics.friction import FrictionProfile
@@ -19,7 +20,6 @@ from geardyn.physics.mesh_stiffness import COMPONENTS, GEARS, PAIRS, MeshStiffne
 
 
 #: The meshing states, in the order of the sweeps' state fractions.
-MESHING_STATES = ("tooth surface meshing", "disengagement", "tooth back contact")
 
 
 def _version() -> str:
@@ -94,28 +94,23 @@ def write_dataset(ds: xr.Dataset, target: Target) -> Path:
 
 def trajectory_dataset(tr, **options) -> xr.Dataset:
     """A :class:`~geardyn.dynamics.simulate.Trajectory` as a Dataset (dimensionless units)."""
-    from geardyn.dynamics.models import IMPACT_KINDS
-    from geardyn.dynamics.simulate import OUTCOMES
-
     one = {"units": "1"}
     ds = xr.Dataset(
         {
             "x": ("tau", tr.x, {**one, "long_name": "relative displacement on the line of action / half backlash"}),
             "v": ("tau", tr.v, {**one, "long_name": "relative velocity dx/dtau"}),
-            "contact": ("tau", tr.contact, {**one, "long_name": "contact mode", "flag_values": [0, 1, 2],
-                                            "flag_meanings": "disengaged tooth_surface tooth_back"}),
+            "contact": ("tau", tr.contact, {**one, "long_name": "contact mode", **flags(Contact)}),
             "pairs": ("tau", tr.pairs, {**one, "long_name": "tooth pairs in contact (0, 1 single, 2 double)"}),
             "force": (("tau", "pair"), tr.force, {**one, "long_name": "meshing force of each tooth pair"}),
             "poincare_x": ("cycle", tr.poincare[:, 0], {**one, "long_name": "x at the start of each mesh period"}),
             "poincare_v": ("cycle", tr.poincare[:, 1], {**one, "long_name": "v at the start of each mesh period"}),
-            "poincare_contact": ("cycle", tr.poincare_contact, one),
+            "poincare_contact": ("cycle", tr.poincare_contact, {**one, "long_name": "contact mode at the start of "
+                                                                "each mesh period", **flags(Contact)}),
             "impact_time": ("impact", tr.impacts["time"], {**one, "long_name": "tau of the impact"}),
-            "impact_kind": ("impact", tr.impacts["kind"], {**one, "flag_values": list(range(len(IMPACT_KINDS))),
-                                                           "flag_meanings": " ".join(k.replace(" ", "_") for k in IMPACT_KINDS)}),
+            "impact_kind": ("impact", tr.impacts["kind"], {**one, **flags(ImpactKind)}),
             "impact_velocity": ("impact", tr.impacts["velocity"], {**one, "long_name": "approach velocity"}),
             "impact_force": ("impact", tr.impacts["force"], {**one, "long_name": "maximum impact force (boundary) or pulse peak"}),
-            "impact_outcome": ("impact", tr.impacts["outcome"], {**one, "flag_values": list(OUTCOMES),
-                                                                 "flag_meanings": " ".join(v.replace(" ", "_").replace("(", "").replace(")", "") for v in OUTCOMES.values())}),
+            "impact_outcome": ("impact", tr.impacts["outcome"], {**one, **flags(Outcome)}),
         },
         coords={"tau": ("tau", tr.time, {**one, "long_name": "dimensionless time omega_n t"}),
                 "cycle": np.arange(len(tr.poincare)), "pair": ["entering", "leaving"]},
@@ -143,7 +138,7 @@ def sweep_dataset(results, model: str, base, **options) -> xr.Dataset:
             "tle": (("direction", first.vary), np.array([r.tle[o] for r, o in zip(results, order)]),
                     {"units": "1/tau", "long_name": "top Lyapunov exponent per unit dimensionless time"}),
             "status": (("direction", first.vary), np.array([r.status[o] for r, o in zip(results, order)]),
-                       {**one, "flag_values": [0, 1, 2, 3], "flag_meanings": "ok max_steps diverged step_underflow"}),
+                       {**one, **flags(Status)}),
             "impacts_per_period": (("direction", first.vary), np.array([r.impacts_per_period[o] for r, o in zip(results, order)]),
                                    {**one, "long_name": "boundary impacts per sampled mesh period"}),
             "double_zone_share": (("direction", first.vary), np.array([r.double_zone_share[o] for r, o in zip(results, order)]),
@@ -152,7 +147,7 @@ def sweep_dataset(results, model: str, base, **options) -> xr.Dataset:
                                {**one, "long_name": "fraction of the sampled time in each meshing state"}),
         },
         coords={"direction": [r.direction for r in results], first.vary: ("%s" % first.vary, np.sort(first.values), one),
-                "sample": np.arange(first.poincare.shape[1]), "state": list(MESHING_STATES)},
+                "sample": np.arange(first.poincare.shape[1]), "state": [c.label for c in Contact]},
         attrs={"title": f"geardyn bifurcation sweep over {first.vary}, {model} model", "geardyn_version": _version(),
                "fixed_parameters": json.dumps(dataclasses.asdict(base)), "options": json.dumps(options, default=str)},
     )
@@ -167,10 +162,10 @@ def map_dataset(result, model: str, base, **options) -> xr.Dataset:
     return xr.Dataset(
         {"period": (dims, result.period, {**one, "long_name": "detected period in mesh periods (-1: none up to 64)"}),
          "tle": (dims, result.tle, {"units": "1/tau", "long_name": "top Lyapunov exponent per unit dimensionless time"}),
-         "status": (dims, result.status, {**one, "flag_values": [0, 1, 2, 3], "flag_meanings": "ok max_steps diverged step_underflow"}),
+         "status": (dims, result.status, {**one, **flags(Status)}),
          "impacts_per_period": (dims, result.impacts_per_period, {**one, "long_name": "boundary impacts per mesh period"}),
          "state_fraction": (dims + ("state",), result.state_fractions,
                             {**one, "long_name": "fraction of the sampled time in each meshing state"})},
-        coords={n1: (n1, v1, one), n2: (n2, v2, one), "state": list(MESHING_STATES)},
+        coords={n1: (n1, v1, one), n2: (n2, v2, one), "state": [c.label for c in Contact]},
         attrs={"title": f"geardyn map over {n1} and {n2}, {model} model", "geardyn_version": _version(),
                "fixed_parameters": json.dumps(dataclasses.asdict(base)), "options": json.dumps(options, default=str)})

@@ -31,12 +31,19 @@ from geardyn.physics.gear import GearPair
 from geardyn.physics.operating import check_operating
 
 
-class Contact(enum.Enum):
-    """Meshing state by the relative displacement x (paper 2.1)."""
+class Contact(enum.IntEnum):
+    """Meshing state by the relative displacement x (paper 2.1): disengaged in the
+    backlash |x| <= D, tooth surface meshing x > D, tooth back contact x < -D. The values
+    are the contact modes of the dynamic kernel (geardyn.dynamics.codes)."""
 
-    SURFACE = "tooth surface meshing"
-    DISENGAGED = "disengagement"
-    BACK = "tooth back contact"
+    DISENGAGED = 0
+    SURFACE = 1
+    BACK = 2
+
+    @property
+    def label(self) -> str:
+        return {Contact.DISENGAGED: "disengagement", Contact.SURFACE: "tooth surface meshing",
+                Contact.BACK: "tooth back contact"}[self]
 
 
 @dataclass(frozen=True)
@@ -49,8 +56,8 @@ class MeshState:
     @property
     def label(self) -> str:
         if self.contact is Contact.DISENGAGED:
-            return self.contact.value
-        return f"{self.contact.value}, {'double' if self.pairs == 2 else 'single'}-tooth"
+            return self.contact.label
+        return f"{self.contact.label}, {'double' if self.pairs == 2 else 'single'}-tooth"
 
 
 @dataclass(frozen=True)

@@ -36,7 +36,8 @@ from geardyn.analysis.boundary import (
     trajectory_statistics,
 )
 from geardyn.dynamics.models import ImpactFreeModel, ImpactModel, phase_tables
-from geardyn.dynamics.simulate import Integration, Status, simulate
+from geardyn.dynamics.codes import Status
+from geardyn.dynamics.simulate import Integration, simulate
 from geardyn.dynamics.steady_state import boundary_impacts
 from geardyn.parameters.calibration import calibrate
 from geardyn.parameters.dimensionless import DimensionlessParameters

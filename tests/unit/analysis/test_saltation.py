@@ -133,7 +133,7 @@ def test_state_is_bit_identical_to_simulate_and_to_the_benettin_reference():
             a.boundary_rule, a.damping_in_backlash, a.breaks, a.coef, a.length, a.pulses)
     i = Integration()
     tail = (i.rtol, i.atol, i.max_steps, i.chatter_velocity)
-    states, modes, status = np.zeros((1, 2)), np.array([K.FREE]), np.zeros(1, dtype=np.int64)
+    states, modes, status = np.zeros((1, 2)), np.array([K.DISENGAGED]), np.zeros(1, dtype=np.int64)
     K.advance(*args, states, modes, 30, *tail, status)
     points = [states[0].copy()]
     for _ in range(20):

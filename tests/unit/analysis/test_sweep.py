@@ -31,6 +31,7 @@ import pytest
 
 import geardyn.analysis.sweep as sweep_module
 from geardyn.analysis.sweep import SweepResult, sweep, transitions
+from geardyn.dynamics.codes import Contact
 from geardyn.dynamics.models import ImpactFreeModel, ImpactModel
 from geardyn.parameters.dimensionless import DimensionlessParameters
 from geardyn.physics.errors import InvalidParameter
@@ -198,8 +199,8 @@ def test_meshing_state_fractions_sum_to_one_and_see_the_contact():
     base = DimensionlessParameters(load=0.1, omega=1.2, damping=0.15, error=0.2, restitution=0.555)
     r = sweep(ImpactFreeModel(), base, "load", [0.05, 5.0], transient=100, samples=20)[0]
     np.testing.assert_allclose(r.state_fractions.sum(axis=1), 1.0, rtol=1e-12)
-    assert r.state_fractions[1, 0] == 1.0          # load 5: always tooth surface meshing
-    assert r.state_fractions[0, 1] > 0.0           # load 0.05: some disengagement
+    assert r.state_fractions[1, Contact.SURFACE] == 1.0          # load 5: always tooth surface meshing
+    assert r.state_fractions[0, Contact.DISENGAGED] > 0.0        # load 0.05: some disengagement
 
 
 @pytest.mark.parametrize("load, error, damping, back", [(0.1, 0.2, 0.15, False), (0.05, 0.3, 0.1, True)],
@@ -213,7 +214,7 @@ def test_a_sweep_row_is_what_its_simulation_gives(load, error, damping, back):
     two operating points, the second with tooth-back impacts as well."""
     from geardyn.analysis.lyapunov import top_lyapunov
     from geardyn.dynamics import _kernels as K
-    from geardyn.dynamics.simulate import Contact, Integration, simulate
+    from geardyn.dynamics.simulate import Integration, simulate
 
     model = ImpactModel()
     base = DimensionlessParameters(load=load, omega=1.2, damping=damping, error=error, restitution=0.555)
@@ -232,7 +233,7 @@ def test_a_sweep_row_is_what_its_simulation_gives(load, error, damping, back):
     share = np.mean(phase < model.excitation.double_zone_fraction)
     assert 0 < share < 1                                              # both zones occur at this value
     assert row.double_zone_share[0] == share
-    modes = [np.mean(tr.contact == c) for c in (Contact.SURFACE, Contact.FREE, Contact.BACK)]
+    modes = [np.mean(tr.contact == c) for c in Contact]
     np.testing.assert_array_equal(row.state_fractions[0], modes)
     tle, _ = top_lyapunov(model, base, periods=samples, transient=0, x0=tuple(tr.poincare[transient]),
                           integration=settings)

@@ -32,7 +32,6 @@ import pytest
 
 from geardyn.dynamics import _kernels as K
 from geardyn.dynamics.models import (
-    IMPACT_KINDS,
     BoundaryRule,
     ImpactFreeModel,
     ImpactModel,
@@ -41,15 +40,16 @@ from geardyn.dynamics.models import (
     phase_tables,
 )
 from geardyn.dynamics.reference import reference_poincare
-from geardyn.dynamics.simulate import TOLERANCES, Contact, Integration, Status, simulate
+from geardyn.dynamics.codes import Contact, ImpactKind, Status
+from geardyn.dynamics.simulate import TOLERANCES, Integration, simulate
 from geardyn.parameters.dimensionless import RANGES, DimensionlessParameters
 from geardyn.physics.errors import InvalidParameter
 
 pytestmark = pytest.mark.filterwarnings("ignore::geardyn.physics.errors.GeardynWarning")
 
-SURFACE_KIND = IMPACT_KINDS.index("surface boundary")
-BACK_KIND = IMPACT_KINDS.index("back boundary")
-PULSE_KINDS = {IMPACT_KINDS.index(k) for k in ("mesh-in", "double-to-single", "single-to-double", "mesh-out")}
+SURFACE_KIND = ImpactKind.SURFACE_BOUNDARY
+BACK_KIND = ImpactKind.BACK_BOUNDARY
+PULSE_KINDS = {ImpactKind.MESH_IN, ImpactKind.DOUBLE_TO_SINGLE, ImpactKind.SINGLE_TO_DOUBLE, ImpactKind.MESH_OUT}
 
 CASE1 = DimensionlessParameters(load=0.5, omega=1.2, damping=0.05, error=0.12, backlash=1.0)
 CASE2 = DimensionlessParameters(load=0.08, omega=1.2, damping=0.5, error=0.12, backlash=1.0)
@@ -71,7 +71,7 @@ def test_impact_free_square_wave_matches_solve_ivp():
                   integration=Integration(rtol=1e-11, atol=1e-13))
     assert tr.status is Status.OK
     # the run passes through both contact regions, so the kinks at x = D are exercised
-    assert set(np.unique(tr.contact)) == {Contact.FREE, Contact.SURFACE}
+    assert set(np.unique(tr.contact)) == {Contact.DISENGAGED, Contact.SURFACE}
     assert np.all(np.isfinite(tr.poincare))
     np.testing.assert_allclose(tr.sampled_poincare, ref[-51:], rtol=0, atol=1e-7)
     np.testing.assert_allclose(tr.poincare, ref, rtol=0, atol=1e-7)
@@ -134,7 +134,7 @@ def test_samples_lie_in_the_region_of_their_contact_mode(model, params):
     assert np.all(np.isfinite(x)) and np.all(np.isfinite(tr.v))
     assert np.all(x[c == Contact.SURFACE] >= d - 1e-12)
     assert np.all(x[c == Contact.BACK] <= -d + 1e-12)
-    assert np.all(np.abs(x[c == Contact.FREE]) <= d + 1e-12)
+    assert np.all(np.abs(x[c == Contact.DISENGAGED]) <= d + 1e-12)
 
 
 @pytest.mark.parametrize("integration, tol", [
@@ -160,13 +160,13 @@ def test_grazing_excursion_shorter_than_a_step_is_detected(integration, tol):
     assert free.contact[300] == Contact.SURFACE            # phase 0.5, the top of the excursion
     assert free.x[300] == pytest.approx(2 * eps, abs=1e-5 + tol)
     changes = np.flatnonzero(np.diff(free.contact))
-    assert len(changes) == 2 and np.all(np.abs(free.x[free.contact == Contact.FREE]) <= 1 + 1e-12)
+    assert len(changes) == 2 and np.all(np.abs(free.x[free.contact == Contact.DISENGAGED]) <= 1 + 1e-12)
     impact = simulate(ImpactModel(SQUARE, switching=False), p, periods=1, transient=0, integration=integration)
     assert impact.status is Status.OK
     assert list(impact.impacts["kind"]) == [SURFACE_KIND] and list(impact.impacts["outcome"]) == [K.REBOUND]
     assert impact.impacts["time"][0] == pytest.approx(tau1, abs=tol)
     assert impact.impacts["velocity"][0] == pytest.approx(v1, abs=tol)
-    assert np.all(impact.contact == Contact.FREE) and np.all(np.abs(impact.x) <= 1 + 1e-12)
+    assert np.all(impact.contact == Contact.DISENGAGED) and np.all(np.abs(impact.x) <= 1 + 1e-12)
 
 
 # --------------------------------------------------------------------------- impacts
@@ -195,7 +195,7 @@ def test_boundary_impact_map_is_exact():
     # fast approach at +D: F_max > F_d -> rebound, stays disengaged
     v = 1.2345678901234567
     v_new, mode, outcome, kind, f_max = _call_boundary_impact(args, 0.0, v, +1.0)
-    assert (outcome, mode, kind) == (K.REBOUND, K.FREE, SURFACE_KIND)
+    assert (outcome, mode, kind) == (K.REBOUND, K.DISENGAGED, SURFACE_KIND)
     assert v_new == -e * v
     kbar, le, ll, he, hl = tables(0.0)[:, 0]
     k_contact = kbar * (he * le + hl * ll)
@@ -216,7 +216,7 @@ def test_boundary_impact_back_rules():
     v = -0.8
     args, _ = _impact_arguments(p)
     v_new, mode, outcome, kind, _ = _call_boundary_impact(args, 0.0, v, -1.0)
-    assert (outcome, mode, kind) == (K.REBOUND, K.FREE, BACK_KIND) and v_new == -0.7 * v
+    assert (outcome, mode, kind) == (K.REBOUND, K.DISENGAGED, BACK_KIND) and v_new == -0.7 * v
     args, _ = _impact_arguments(p, ImpactModel(boundary_rule=BoundaryRule.PAPER))
     v_new, mode, outcome, kind, _ = _call_boundary_impact(args, 0.0, v, -1.0)
     assert (outcome, mode, kind) == (K.ENTER, K.BACK, BACK_KIND) and v_new == 0.7 * v
@@ -234,7 +234,7 @@ def test_boundary_impact_sticks_below_chatter_velocity():
     cv = 1e-4
     v = 1.0001 * cv / e                     # just above the threshold: rebounds
     v_new, mode, outcome, _, _ = _call_boundary_impact(args, t, v, +1.0, chatter_velocity=cv)
-    assert (outcome, mode) == (K.REBOUND, K.FREE) and v_new == -e * v
+    assert (outcome, mode) == (K.REBOUND, K.DISENGAGED) and v_new == -e * v
     v = 0.9999 * cv / e                     # just below: sticks
     v_new, mode, outcome, _, _ = _call_boundary_impact(args, t, v, +1.0, chatter_velocity=cv)
     assert (outcome, mode, v_new) == (K.STICK, K.SURFACE, 0.0)

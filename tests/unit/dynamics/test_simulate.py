@@ -22,7 +22,8 @@ from scipy.optimize import brentq
 
 from geardyn.dynamics import _kernels as K
 from geardyn.dynamics.models import ImpactModel, MeshExcitation, StiffnessModel
-from geardyn.dynamics.simulate import Contact, Integration, Status, simulate
+from geardyn.dynamics.codes import Contact, Status
+from geardyn.dynamics.simulate import Integration, simulate
 from geardyn.parameters.dimensionless import DimensionlessParameters
 from geardyn.physics.meshing import MeshGeometry
 
@@ -42,7 +43,7 @@ def test_every_sample_has_the_tooth_pairs_of_its_phase():
     expected = np.array([geom.classify(x, t / p.period, p.backlash).pairs for x, t in zip(tr.x[clear], tr.time[clear])])
     np.testing.assert_array_equal(tr.pairs[clear], expected)
     assert set(np.unique(tr.pairs[clear])) == {0, 1, 2}       # all three occur in this run
-    assert set(np.unique(tr.contact)) >= {Contact.FREE, Contact.SURFACE}
+    assert set(np.unique(tr.contact)) >= {Contact.DISENGAGED, Contact.SURFACE}
 
 
 def _flight(t0: float, x0: float, v0: float, p: DimensionlessParameters):
@@ -107,7 +108,7 @@ def test_newton_polishing_reaches_the_closed_form_crossing(offset):
     root = brentq(lambda t: x(t) - p.backlash, 0.0, 2.5, xtol=1e-15, rtol=1e-15)
     guess = root + offset
     counts = np.zeros(6, dtype=np.int64)
-    t, v_end = K._polish_crossing(guess, x(guess), v(guess), p.backlash, K.FREE, 0.0, p.period,
+    t, v_end = K._polish_crossing(guess, x(guess), v(guess), p.backlash, K.DISENGAGED, 0.0, p.period,
                                   args.breaks[0], args.breaks[1], args.coef, args.length, 0, args.pulses,
                                   np.zeros(0, dtype=np.bool_), args.model, p.load, p.omega, p.damping, p.error,
                                   p.backlash, args.damping_in_backlash, counts)

@@ -12,8 +12,7 @@ import numpy as np
 import pytest
 
 from geardyn.dynamics import _kernels as K
-from geardyn.dynamics.models import IMPACT_KINDS
-from geardyn.dynamics.simulate import Contact, Status
+from geardyn.dynamics.codes import Contact, ImpactKind, Status
 from geardyn.dynamics.steady_state import boundary_impacts, detect_period, motion_type, steady_state_cycles
 
 
@@ -104,7 +103,7 @@ def test_a_run_is_broken_by_the_other_boundary_and_ends_at_a_stick():
 
 
 def test_switching_pulses_are_not_boundary_impacts_and_start_time_filters():
-    pulse = IMPACT_KINDS.index("double-to-single")
+    pulse = ImpactKind.DOUBLE_TO_SINGLE
     log = _log((1, S, K.REBOUND), (2, pulse, K.PULSE_IN_CONTACT), (3, S, K.REBOUND), (4, S, K.ENTER))
     assert boundary_impacts(log).longest_run["surface"] == 3
     later = boundary_impacts(log, start_time=2.5)
@@ -115,9 +114,9 @@ def test_switching_pulses_are_not_boundary_impacts_and_start_time_filters():
 # --- motion_type ---------------------------------------------------------------------------
 @pytest.mark.parametrize("modes, period, label", [
     ([Contact.SURFACE], 1, "period-1"),
-    ([Contact.SURFACE, Contact.FREE], 2, "period-2 with disengagement"),
-    ([Contact.SURFACE, Contact.FREE, Contact.BACK], 3, "period-3 with disengagement and tooth back contact"),
-    ([Contact.SURFACE, Contact.FREE], None, "non-periodic with disengagement"),
+    ([Contact.SURFACE, Contact.DISENGAGED], 2, "period-2 with disengagement"),
+    ([Contact.SURFACE, Contact.DISENGAGED, Contact.BACK], 3, "period-3 with disengagement and tooth back contact"),
+    ([Contact.SURFACE, Contact.DISENGAGED], None, "non-periodic with disengagement"),
 ])
 def test_motion_labels(modes, period, label):
     tr = SimpleNamespace(status=Status.OK, contact=np.array(modes * 5))

@@ -41,7 +41,7 @@ import numpy as np
 
 import pytest
 
-from geardyn.analysis.lyapunov import LyapunovComparison, top_lyapunov
+from geardyn.analysis.lyapunov import LyapunovComparison, benettin, top_lyapunov
 from geardyn.dynamics.models import ImpactFreeModel, ImpactModel, MeshExcitation
 from geardyn.dynamics.simulate import Integration, simulate
 from geardyn.dynamics.steady_state import detect_period
@@ -113,11 +113,44 @@ def test_exponent_does_not_depend_on_separation(model, tol):
 
 
 @pytest.mark.parametrize("kwargs", [{"periods": 0}, {"periods": -3}, {"separation": 0.0},
-                                    {"separation": 1.0}, {"separation": -1e-7}, {"separation": math.nan}],
-                         ids=["periods0", "periods-3", "sep0", "sep1", "sep-neg", "sep-nan"])
+                                    {"separation": 1.0}, {"separation": -1e-7}, {"separation": math.nan},
+                                    {"transient": -1}],
+                         ids=["periods0", "periods-3", "sep0", "sep1", "sep-neg", "sep-nan", "transient-1"])
 def test_bad_input_raises(kwargs):
-    with pytest.raises(InvalidParameter):
+    with pytest.raises(InvalidParameter) as info:
         top_lyapunov(LINEAR, _linear(0.2), **{"transient": 0, **kwargs})
+    assert info.value.field == next(iter(kwargs))
+
+
+class _Scaling:
+    """A map that multiplies the separation of the two states by ``factor`` each interval
+    (exponent ln(factor) per interval), merges them at interval ``merge`` and reports
+    ``status`` at interval 2."""
+
+    interval = 1.0
+
+    def __init__(self, factor, merge=None, status=0):
+        self.factor, self.merge, self.status, self.calls = factor, merge, status, 0
+
+    def __call__(self, pair):
+        self.calls += 1
+        pair[1] = pair[0] + (pair[1] - pair[0]) * self.factor
+        if self.calls == self.merge:
+            pair[1] = pair[0]
+        return self.status if self.calls == 2 else 0
+
+
+def test_benettin_on_maps_of_known_exponent():
+    logs, worst = benettin(_Scaling(2.0), (0.3, -0.2), 5, 1e-7)
+    np.testing.assert_allclose(logs, math.log(2.0), rtol=1e-7)
+    assert worst == 0
+    # a separation of exactly 1 after the first interval (1e-3 x 1000) is a separation like any other
+    logs, _ = benettin(_Scaling(1000.0), (0.0, 0.0), 3, 1e-3)
+    np.testing.assert_allclose(logs, math.log(1000.0), rtol=1e-9)
+    # merged trajectories end the estimate with the intervals completed before; the worst status is kept
+    logs, worst = benettin(_Scaling(0.5, merge=3, status=2), (0.3, -0.2), 6, 1e-7)
+    np.testing.assert_allclose(logs, math.log(0.5), rtol=1e-7)
+    assert len(logs) == 2 and worst == 2
 
 
 def test_comparison_points_at_the_periods_where_the_methods_differ():

@@ -21,6 +21,18 @@ def _orbit(points: list[tuple[float, float]], repeats: int) -> np.ndarray:
 
 
 # --- detect_period -------------------------------------------------------------------------
+def test_period_from_the_fewest_points_and_a_two_period_window():
+    """The last window (2k by default) of points repeats after k: k + 1 points show a
+    period k; a transient before the last 2k + k points is ignored; the tolerance is
+    relative to 1 + the size of the points."""
+    a, b, c = [1.0, 0.0], [2.0, 0.5], [3.0, -0.5]
+    assert detect_period(np.array([a, b, c, a])) == 3
+    assert detect_period(np.array([[5.0, 0.0], a, a, a])) == 1
+    jitter = np.array([[0.0, 0.0], [1e-4, 0.0]] * 3)
+    assert detect_period(np.array([[1e4, 1e4]] * 6) + jitter) == 1          # 1e-8 of the size: the same point
+    assert detect_period(np.array([[1.0, 1.0]] * 6) + jitter) == 2          # 5e-5 of the size: two points
+
+
 def test_a_period_2_orbit_whose_points_differ_by_1e_4_is_period_2():
     """Points 1e-4 apart are distinct at the default tolerance 1e-6 (relative to 1 + max |p|)."""
     points = _orbit([(0.5, 0.2), (0.5 + 1e-4, 0.2)], 40)

@@ -54,6 +54,8 @@ def test_tabulated_tvms_reproduces_stiffness_at(coupling):
     phase = _phases_inside_segments(tables.breaks, 15)
     expected = stiffness_at(ex.pair, phase, coupling) / mesh_stiffness(ex.pair, coupling=coupling).zone_means()[0]
     np.testing.assert_allclose(tables(phase)[KBAR], expected, rtol=1e-12, atol=0)
+    np.testing.assert_allclose(tables(phase + 1.0), tables(phase), rtol=1e-12, atol=1e-15)    # periodic
+    np.testing.assert_allclose(tables(phase - 2.0), tables(phase), rtol=1e-12, atol=1e-15)
     # kbar is the stiffness over its mean (measured: the exact mean is 1 to 3e-16)
     assert _exact_mean(tables, KBAR) == pytest.approx(1.0, abs=1e-12)
 

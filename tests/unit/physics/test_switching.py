@@ -274,3 +274,30 @@ def test_cycle_force_between_impacts_is_meshing_force(pair, cycles, cycle_1000):
     np.testing.assert_allclose(cf.dynamic[outside], expected, rtol=1e-12, atol=0)
     np.testing.assert_array_equal(cf.coupled[outside], cf.dynamic[outside])
     assert np.all(np.diff(cf.time) > 0)
+
+
+def test_contact_coefficient_is_the_mesh_stiffness_just_after_each_switch(pair, restitution, cycles):
+    """K of each switching impact (ContactStiffness.MESH, the default): the mesh stiffness
+    of the samples of mesh_stiffness(pair, 2000) just after the switch: the first sample
+    of the double zone after Mi and C, of the single zone after A and Mo (module
+    docstring); ContactStiffness.PALMGREN: Palmgren's coefficient for every switch. The
+    peaks do not depend on K (test above), the durations do: t ~ (m / K)^(1/(n+1))
+    v^((1-n)/(1+n)) (Johnson 1985, 11.4) with v ~ K^(-1/(2n)) from the step load
+    (delta_s = (dF / K)^(1/n)) gives t ~ K^(-1/(2n)) at a given mutation."""
+    from geardyn.physics.contact import ContactStiffness, palmgren_coefficient
+    from geardyn.physics.mesh_stiffness import mesh_stiffness
+
+    ms = mesh_stiffness(pair, samples=2000)
+    single = ms.phase >= MeshGeometry(pair).double_zone_fraction
+    after = {"Mi": ms.total[0], "C": ms.total[0], "A": ms.total[single][0], "Mo": ms.total[single][0]}
+    assert after["A"] < 0.75 * after["Mi"]                         # one pair against two
+    cycle = cycles[1000.0]
+    for imp in cycle.impacts.values():
+        assert imp.contact.stiffness == pytest.approx(after[imp.instant], rel=1e-12), imp.name
+    palmgren = switching_impacts(pair, OperatingPoint(1000.0, POWER), restitution,
+                                 stiffness=ContactStiffness.PALMGREN)
+    k = palmgren_coefficient(pair, 10.0 / 9.0)
+    for name, imp in palmgren.impacts.items():
+        assert imp.contact.stiffness == k
+        ratio = imp.impact.duration / cycle.impacts[name].impact.duration
+        assert ratio == pytest.approx((k / cycle.impacts[name].contact.stiffness) ** (-9 / 20), rel=1e-6)

@@ -52,7 +52,8 @@ from typing import Protocol
 import numpy as np
 
 from geardyn.dynamics import _kernels as K
-from geardyn.dynamics.simulate import Integration, Model, check_state, initial_mode
+from geardyn.dynamics.kernel_run import initial_mode, run_kernel
+from geardyn.dynamics.simulate import Integration, Model, check_state
 from geardyn.physics.errors import check_count
 from geardyn.parameters.dimensionless import DimensionlessParameters
 from geardyn.physics.errors import InvalidParameter
@@ -87,9 +88,7 @@ class GearMap:
         modes = np.array([initial_mode(x, a.backlash) for x in states[:, 0]], dtype=np.int64)
         status = np.zeros(len(states), dtype=np.int64)
         i = self.integration
-        K.advance(a.model, a.load, a.omega, a.damping, a.error, a.backlash, a.restitution, a.hysteresis,
-                  a.boundary_rule, a.damping_in_backlash, a.breaks, a.coef, a.length, a.pulses, states, modes,
-                  periods, i.rtol, i.atol, i.max_steps, i.chatter_velocity, status)
+        K.advance(*a.model_numbers(), states, modes, periods, i.rtol, i.atol, i.max_steps, i.chatter_velocity, status)
         return int(status.max())
 
     def __call__(self, states: np.ndarray) -> int:
@@ -203,28 +202,15 @@ def variational_run(model: Model, params: DimensionlessParameters, periods: int 
     periods = check_count("periods", periods, 1)
     transient = check_count("transient", transient, 0)
     x_start, v_start = check_state(x0)
-    a = model.kernel_arguments(params)
-    total = transient + periods
-    poincare = np.full((total + 1, 2), np.nan)
-    poincare_mode = np.zeros(total + 1, dtype=np.int64)
-    growth = np.empty((periods, 2))
-    sums = np.zeros(2)
-    counts = np.zeros(6, dtype=np.int64)
-    events = np.zeros(K.N_EVENTS, dtype=np.int64)
-    no_samples = np.empty((0, 2))
-    status, _, done = K.integrate(
-        a.model, a.load, a.omega, a.damping, a.error, a.backlash, a.restitution, a.hysteresis, a.boundary_rule,
-        a.damping_in_backlash, a.breaks, a.coef, a.length, a.pulses, x_start, v_start,
-        initial_mode(x_start, a.backlash), total, transient, 0, integration.rtol, integration.atol,
-        integration.max_steps, integration.chatter_velocity, integration.fixed_steps, bool(restart), True,
-        np.empty(0), no_samples, np.empty(0, dtype=np.int64), no_samples, poincare, poincare_mode,
-        np.empty((0, 5)), counts, events, growth, sums)
+    run = run_kernel(model.kernel_arguments(params), (x_start, v_start), periods, transient, integration,
+                     restart=restart, tangent=True)
+    counts, sums = run.counts, run.sums
     names = dict(zip(("steps", "rejected", "evaluations"), (counts[K.C_STEPS], counts[K.C_REJECTED],
                                                            counts[K.C_EVALS])))
-    names.update(zip(_COUNT_NAMES[3:], events))
-    return VariationalRun(growth=growth[:done].copy(), poincare=poincare, poincare_contact=poincare_mode,
+    names.update(zip(_COUNT_NAMES[3:], run.events))
+    return VariationalRun(growth=run.growth, poincare=run.poincare, poincare_contact=run.poincare_mode,
                           trace_integral=float(sums[K.S_TRACE]), log_reset=float(sums[K.S_LOG_RESET]),
-                          counts={name: int(c) for name, c in names.items()}, status=int(status),
+                          counts={name: int(c) for name, c in names.items()}, status=run.status,
                           period=params.period)
 
 

@@ -28,7 +28,7 @@ from __future__ import annotations
 
 import enum
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from functools import cache
 
 import numpy as np
@@ -175,6 +175,10 @@ class KernelArguments:
     coef: np.ndarray
     length: np.ndarray
     pulses: np.ndarray
+
+    def model_numbers(self) -> tuple:
+        """The fields in the order of the kernels' first arguments (``integrate``, ``advance``)."""
+        return tuple(getattr(self, f.name) for f in fields(self))
 
 
 @dataclass(frozen=True)

@@ -9,6 +9,7 @@ import numpy as np
 
 from geardyn.dynamics import _kernels as K
 from geardyn.dynamics.codes import Contact, ImpactKind, Status
+from geardyn.dynamics.kernel_run import run_kernel
 from geardyn.dynamics.models import ImpactFreeModel, ImpactModel
 from geardyn.parameters.dimensionless import DimensionlessParameters
 from geardyn.physics.errors import InvalidParameter, check_count
@@ -80,12 +81,6 @@ class Trajectory:
         return self.poincare[self.transient:]
 
 
-def initial_mode(x: float, backlash: float) -> int:
-    """The contact mode of a state at rest in time: surface beyond +D, back below -D, else disengaged."""
-    mode = Contact.SURFACE if x > backlash else (Contact.BACK if x < -backlash else Contact.DISENGAGED)
-    return int(mode)                                   # a plain int for the kernel
-
-
 def check_state(x0) -> tuple[float, float]:
     """(x, v) as two finite floats, else ``InvalidParameter("x0")``."""
     try:
@@ -104,37 +99,19 @@ def simulate(model: Model, params: DimensionlessParameters, periods: int = 100, 
     periods = check_count("periods", periods, 1, 10**6)
     transient = check_count("transient", transient, 0)
     x_start, v_start = check_state(x0)
-    args = model.kernel_arguments(params)
-    mode0 = initial_mode(x_start, args.backlash)
-    total = transient + periods
-    s = integration.samples_per_period
-    out_t = np.empty(periods * s)
-    out_y = np.empty((periods * s, 2))
-    out_mode = np.empty(periods * s, dtype=np.int64)
-    out_force = np.empty((periods * s, 2))
-    poincare = np.full((total + 1, 2), np.nan)
-    poincare_mode = np.zeros(total + 1, dtype=np.int64)
-    log = np.empty((integration.log_capacity, 5))
-    counts = np.zeros(6, dtype=np.int64)
-    status, n, _ = K.integrate(
-        args.model, args.load, args.omega, args.damping, args.error, args.backlash, args.restitution,
-        args.hysteresis, args.boundary_rule, args.damping_in_backlash, args.breaks, args.coef, args.length, args.pulses,
-        x_start, v_start, mode0, total, transient, s, integration.rtol, integration.atol,
-        integration.max_steps, integration.chatter_velocity, integration.fixed_steps, False, False,
-        out_t, out_y, out_mode, out_force, poincare, poincare_mode, log, counts,
-        np.zeros(K.N_EVENTS, dtype=np.int64), np.empty((0, 2)), np.zeros(2))
-    n_log = min(int(counts[K.C_LOG]), integration.log_capacity)
-    entries = log[:n_log]
-    impacts = {"time": entries[:, 0], "kind": entries[:, 1].astype(np.int64), "velocity": entries[:, 2],
-               "force": entries[:, 3], "outcome": entries[:, 4].astype(np.int64)}
-    phase = (out_t[:n] / params.period) % 1.0
-    pairs = np.where(out_mode[:n] == Contact.DISENGAGED, 0, np.where(phase < model.excitation.double_zone_fraction, 2, 1))
+    run = run_kernel(model.kernel_arguments(params), (x_start, v_start), periods, transient, integration,
+                     integration.samples_per_period, integration.log_capacity)
+    log, counts = run.log, run.counts
+    impacts = {"time": log[:, 0], "kind": log[:, 1].astype(np.int64), "velocity": log[:, 2],
+               "force": log[:, 3], "outcome": log[:, 4].astype(np.int64)}
+    phase = (run.time / params.period) % 1.0
+    pairs = np.where(run.mode == Contact.DISENGAGED, 0, np.where(phase < model.excitation.double_zone_fraction, 2, 1))
     return Trajectory(
         model=model.name, params=params, transient=transient, periods=periods,
-        time=out_t[:n], x=out_y[:n, 0], v=out_y[:n, 1], contact=out_mode[:n], pairs=pairs, force=out_force[:n],
-        poincare=poincare, poincare_contact=poincare_mode, impacts=impacts, status=Status(status),
+        time=run.time, x=run.y[:, 0], v=run.y[:, 1], contact=run.mode, pairs=pairs, force=run.force,
+        poincare=run.poincare, poincare_contact=run.poincare_mode, impacts=impacts, status=Status(run.status),
         counts={"steps": int(counts[K.C_STEPS]), "rejected": int(counts[K.C_REJECTED]),
-                "impacts_logged": n_log, "impacts": int(counts[K.C_LOG]),
+                "impacts_logged": len(log), "impacts": int(counts[K.C_LOG]),
                 "max_consecutive_boundary_impacts": int(counts[K.C_MAX_RUN]),
                 "chatter_sticks": int(counts[K.C_STICKS]), "evaluations": int(counts[K.C_EVALS])},
         options={"integration": integration, "kinds": tuple(k.label for k in ImpactKind)})

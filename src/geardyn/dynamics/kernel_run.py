@@ -1,0 +1,77 @@
+"""``run_kernel()``: the one call of the integrator (:func:`geardyn.dynamics._kernels.integrate`)
+that ``simulate`` and the variational (Lyapunov) runs share: it allocates the kernel's
+output arrays, passes the model's numbers, and returns them trimmed as a ``KernelRun``."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from geardyn.dynamics import _kernels as K
+from geardyn.dynamics.codes import Contact
+
+if TYPE_CHECKING:
+    from geardyn.dynamics.models import KernelArguments
+    from geardyn.dynamics.simulate import Integration
+
+
+@dataclass(frozen=True)
+class KernelRun:
+    """What one kernel run wrote: ``status``; the samples (``time``, ``y`` (n, 2), ``mode``,
+    ``force`` (n, 2)); the state and mode at every period start (``poincare`` (periods + 1,
+    2), ``poincare_mode``); the impact ``log`` rows (tau, kind, v_in, force, outcome) that
+    fitted; ``counts`` (the kernel's C_* counters), ``events`` (E_*, sampled periods);
+    with the tangent, ``growth`` (sampled periods, 2: ln R11, ln |R22|) and ``sums``
+    (S_TRACE, S_LOG_RESET)."""
+
+    status: int
+    time: np.ndarray
+    y: np.ndarray
+    mode: np.ndarray
+    force: np.ndarray
+    poincare: np.ndarray
+    poincare_mode: np.ndarray
+    log: np.ndarray
+    counts: np.ndarray
+    events: np.ndarray
+    growth: np.ndarray
+    sums: np.ndarray
+
+
+def initial_mode(x: float, backlash: float) -> int:
+    """The contact mode of a state at rest in time: surface beyond +D, back below -D, else
+    disengaged (a plain int for the kernel)."""
+    mode = Contact.SURFACE if x > backlash else (Contact.BACK if x < -backlash else Contact.DISENGAGED)
+    return int(mode)
+
+
+def run_kernel(args: KernelArguments, x0: tuple[float, float], periods: int, transient: int,
+               integration: Integration, samples_per_period: int = 0, log_capacity: int = 0,
+               restart: bool = False, tangent: bool = False) -> KernelRun:
+    """Integrate ``transient`` + ``periods`` mesh periods of the model ``args`` from x0 at
+    tau = 0 (validated inputs): ``samples_per_period`` samples per sampled period, at most
+    ``log_capacity`` impacts logged, ``restart`` every sampled period at tau = 0, and the
+    tangent matrix over the sampled periods when ``tangent``."""
+    total = transient + periods
+    n = periods * samples_per_period
+    out_t, out_y = np.empty(n), np.empty((n, 2))
+    out_mode, out_force = np.empty(n, dtype=np.int64), np.empty((n, 2))
+    poincare = np.full((total + 1, 2), np.nan)
+    poincare_mode = np.zeros(total + 1, dtype=np.int64)
+    log = np.empty((log_capacity, 5))
+    counts = np.zeros(6, dtype=np.int64)
+    events = np.zeros(K.N_EVENTS, dtype=np.int64)
+    growth = np.empty((periods if tangent else 0, 2))
+    sums = np.zeros(2)
+    x, v = x0
+    status, samples, done = K.integrate(
+        *args.model_numbers(), x, v, initial_mode(x, args.backlash), total, transient, samples_per_period,
+        integration.rtol, integration.atol, integration.max_steps, integration.chatter_velocity,
+        integration.fixed_steps, bool(restart), bool(tangent),
+        out_t, out_y, out_mode, out_force, poincare, poincare_mode, log, counts, events, growth, sums)
+    logged = min(int(counts[K.C_LOG]), log_capacity)
+    return KernelRun(status=int(status), time=out_t[:samples], y=out_y[:samples], mode=out_mode[:samples],
+                     force=out_force[:samples], poincare=poincare, poincare_mode=poincare_mode, log=log[:logged],
+                     counts=counts, events=events, growth=growth[:done], sums=sums)

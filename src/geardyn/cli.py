@@ -719,7 +719,9 @@ def parameter_map(model: Annotated[str, typer.Option(help="impact or impact-free
 
     _plot(figure, plot_target)
     periodic = int(np.sum(result.period > 0))
-    chaotic = int(np.sum((result.period < 0) & (result.tle > 1e-3)))
+    from geardyn.analysis.classify import chaotic as is_chaotic
+
+    chaotic = int(np.sum(is_chaotic(result.period, result.tle)))
     exponents = result.tle[np.isfinite(result.tle)]
     rows = [("grid", f"{counts[0]} x {counts[1]} ({names[0]} x {names[1]})"), ("periodic points", str(periodic)),
             ("chaotic points (no period, TLE > 0)", str(chaotic)),

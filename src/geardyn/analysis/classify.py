@@ -5,8 +5,18 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 
-def classify(period: int | None, tle: float | None = None, tol: float = 1e-3) -> str:
+#: The top Lyapunov exponent (per unit tau) above which a motion without a period is chaos.
+CHAOS_THRESHOLD = 1e-3
+
+
+def chaotic(period, tle) -> np.ndarray:
+    """Elementwise: no period found (period < 0) and an exponent above ``CHAOS_THRESHOLD``."""
+    return (np.asarray(period) < 0) & (np.asarray(tle) > CHAOS_THRESHOLD)
+
+
+def classify(period: int | None, tle: float | None = None, tol: float = CHAOS_THRESHOLD) -> str:
     """"period-k" when a period was detected; otherwise "chaotic" when the top Lyapunov
     exponent exceeds ``tol`` (per unit tau), "quasi-periodic" when it lies within
     +-``tol``, "long-period" when it is negative (no period up to the detection limit,

@@ -18,7 +18,12 @@ from geardyn.dynamics.codes import Contact, ImpactKind, Outcome
 from geardyn.dynamics.simulate import Trajectory
 
 
-def detect_period(points: np.ndarray, tol: float = 1e-6, max_period: int = 64, window: int | None = None) -> int | None:
+#: The longest period looked for (mesh periods).
+MAX_PERIOD = 64
+
+
+def detect_period(points: np.ndarray, tol: float = 1e-6, max_period: int = MAX_PERIOD,
+                  window: int | None = None) -> int | None:
     """Period (in mesh periods) of a sequence of Poincare points (n, 2), or None."""
     points = np.asarray(points, dtype=float)
     if points.ndim != 2 or len(points) < 2 or not np.all(np.isfinite(points)):

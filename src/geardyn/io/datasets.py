@@ -12,14 +12,15 @@ import numpy as np
 import xarray as xr
 
 from geardyn.dynamics.codes import Contact, ImpactKind, Outcome, Status, flags
+from geardyn.dynamics.steady_state import MAX_PERIOD
 from geardyn.io.files import write_atomic, write_zarr
 from geardyn.io.outputs import KIND_KEY, Target
 from geardyn.physics.friction import FrictionProfile
 from geardyn.physics.gear import GearPair
 from geardyn.physics.mesh_stiffness import COMPONENTS, GEARS, PAIRS, MeshStiffness
 
-
-#: The meshing states, in the order of the sweeps' state fractions.
+#: The long name of a detected period (-1 when none is found).
+PERIOD_NAME = f"detected period in mesh periods (-1: none up to {MAX_PERIOD})"
 
 
 def _version() -> str:
@@ -134,7 +135,7 @@ def sweep_dataset(results, model: str, base, **options) -> xr.Dataset:
             "poincare_v": (("direction", first.vary, "sample"), np.array([r.poincare[o, :, 1] for r, o in zip(results, order)]),
                            {**one, "long_name": "dx/dtau at the mesh-period starts"}),
             "period": (("direction", first.vary), np.array([r.period[o] for r, o in zip(results, order)]),
-                       {**one, "long_name": "detected period in mesh periods (-1: none up to 64)"}),
+                       {**one, "long_name": PERIOD_NAME}),
             "tle": (("direction", first.vary), np.array([r.tle[o] for r, o in zip(results, order)]),
                     {"units": "1/tau", "long_name": "top Lyapunov exponent per unit dimensionless time"}),
             "status": (("direction", first.vary), np.array([r.status[o] for r, o in zip(results, order)]),
@@ -160,7 +161,7 @@ def map_dataset(result, model: str, base, **options) -> xr.Dataset:
     one = {"units": "1"}
     dims = (n1, n2)
     return xr.Dataset(
-        {"period": (dims, result.period, {**one, "long_name": "detected period in mesh periods (-1: none up to 64)"}),
+        {"period": (dims, result.period, {**one, "long_name": PERIOD_NAME}),
          "tle": (dims, result.tle, {"units": "1/tau", "long_name": "top Lyapunov exponent per unit dimensionless time"}),
          "status": (dims, result.status, {**one, **flags(Status)}),
          "impacts_per_period": (dims, result.impacts_per_period, {**one, "long_name": "boundary impacts per mesh period"}),

@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from geardyn.analysis.classify import CHAOS_THRESHOLD, chaotic
 from geardyn.analysis.sweep import SweepResult, sweep, transitions
 from geardyn.dynamics.models import ImpactFreeModel, ImpactModel
 from geardyn.parameters.calibration import calibrate
@@ -46,7 +47,7 @@ def _kinds(text: str) -> set[str]:
 
 
 def _chaotic(r: SweepResult) -> np.ndarray:
-    return (r.period < 0) & (r.tle > 1e-3)
+    return chaotic(r.period, r.tle)
 
 
 def bifurcation_section(pair: GearPair, key: str, num: int, transient: int, samples: int, workers: int) -> Section:
@@ -70,7 +71,7 @@ def bifurcation_section(pair: GearPair, key: str, num: int, transient: int, samp
     checks = []
     for name, r in runs.items():
         periodic = r.period > 0
-        ok = float(np.mean(r.tle[periodic] < 1e-3)) if periodic.any() else 1.0
+        ok = float(np.mean(r.tle[periodic] < CHAOS_THRESHOLD)) if periodic.any() else 1.0
         checks.append(Check(f"{name.capitalize()} system: the top Lyapunov exponent is not positive wherever a period is detected",
                             ok == 1.0, f"{100 * ok:.0f}% of {int(periodic.sum())} periodic values"))
     listing = "; ".join(f"{t['value']:.4g} {t['kind']} ({t['from']} -> {t['to']})" for t in found["impact"][:20])

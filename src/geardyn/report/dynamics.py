@@ -10,7 +10,13 @@ import numpy as np
 from geardyn.analysis.lyapunov import compare_lyapunov
 from geardyn.dynamics.models import ImpactFreeModel, ImpactModel
 from geardyn.dynamics.simulate import Trajectory, simulate
-from geardyn.dynamics.steady_state import boundary_impacts, detect_period, motion_type, steady_state_cycles
+from geardyn.dynamics.steady_state import (
+    MAX_PERIOD,
+    boundary_impacts,
+    detect_period,
+    motion_type,
+    steady_state_cycles,
+)
 from geardyn.parameters.calibration import calibrate
 from geardyn.parameters.dimensionless import DimensionlessParameters
 from geardyn.parameters.published import published
@@ -58,7 +64,7 @@ def cases_section(pair: GearPair, transient: int, periods: int) -> Section:
     text = (f"The dimensionless models of section 4.1 with the pair's potential-energy stiffness (mean 1), the paper's "
             f"load sharing, friction factors and switching pulses at 1000 r/min / 800 W, restitution e = {e:.4f} (the "
             f"Table 2 calibration); {transient} transient + {periods} sampled mesh periods from rest. A detected "
-            "period of 0 means none up to 64; the top Lyapunov exponent, by two trajectories (Benettin) and by the "
+            f"period of 0 means none up to {MAX_PERIOD}; the top Lyapunov exponent, by two trajectories (Benettin) and by the "
             "variational equations with saltation matrices (Mueller 1995), tells chaos from long periods.")
     return Section("cases", "Typical operating conditions, Cases 1-4 (section 4.3)", text, rows, checks, figures)
 

@@ -45,6 +45,29 @@ N_EVENTS = 6
 S_TRACE, S_LOG_RESET = 0, 1
 # polishing a state event: Newton steps, and the residual |x - D| / max(1, D) that ends them
 NEWTON_STEPS, NEWTON_TOLERANCE = 4, 4e-16
+# locating a state event: probes of the step's Hermite arc, bisections, and their resolution in theta
+PROBES, BISECTIONS, THETA_RESOLUTION = 8, 80, 1e-16
+# the step controller: first step (period / FIRST_STEPS), safety factor, the bounds of the
+# step ratio, the error floor of a step that may grow, the smallest step (of the period)
+FIRST_STEPS, SAFETY, SHRINK_MIN, GROW_MAX, ERROR_FLOOR, H_MIN = 64.0, 0.9, 0.2, 4.0, 1e-10, 1e-14
+# the step ratio is SAFETY err^ORDER_EXPONENT, -1/5 for the fourth-order error estimate
+ORDER_EXPONENT = -0.2
+# a run has diverged beyond |x| = DIVERGED_X or when the tangent leaves the doubles; it has
+# stalled after STALLS steps shorter than 1e-15 of the period
+DIVERGED_X, DIVERGED_TANGENT, STALLS = 1e8, 1e300, 100
+# the rounding of x = D in units of the machine epsilon (the sticking floor of a rebound)
+ROUNDING_ULPS, EPSILON = 64.0, 2.220446049250313e-16
+
+# the Runge-Kutta-Fehlberg 4(5) tableau (Fehlberg 1969): nodes C, stages A, fifth-order
+# weights B (the solution propagated) and E = B - B* (the error estimate)
+C2, C3, C4, C5, C6 = 0.25, 0.375, 12.0 / 13.0, 1.0, 0.5
+A21 = 0.25
+A31, A32 = 3.0 / 32.0, 9.0 / 32.0
+A41, A42, A43 = 1932.0 / 2197.0, -7200.0 / 2197.0, 7296.0 / 2197.0
+A51, A52, A53, A54 = 439.0 / 216.0, -8.0, 3680.0 / 513.0, -845.0 / 4104.0
+A61, A62, A63, A64, A65 = -8.0 / 27.0, 2.0, -3544.0 / 2565.0, 1859.0 / 4104.0, -11.0 / 40.0
+B1, B3, B4, B5, B6 = 16.0 / 135.0, 6656.0 / 12825.0, 28561.0 / 56430.0, -0.18, 2.0 / 55.0
+E1, E3, E4, E5, E6 = 1.0 / 360.0, -128.0 / 4275.0, -2197.0 / 75240.0, 0.02, 2.0 / 55.0
 
 
 @jit_inline
@@ -59,12 +82,26 @@ def _cheb(coef, seg, f, n, u):
 
 
 @jit_inline
+def _segment_coordinate(phase, seg_a, seg_b):
+    """u in [-1, 1] of a mesh phase on the table segment [seg_a, seg_b] (clipped)."""
+    u = 2.0 * (phase - seg_a) / (seg_b - seg_a) - 1.0
+    return min(1.0, max(-1.0, u))
+
+
+@jit_inline
+def _contact_weight(coef, length, seg, u):
+    """h_e L_e + h_l L_l: the two pairs' load shares weighted by their friction factors,
+    which multiply kbar f + xi x' in the impact model's meshing force."""
+    return (_cheb(coef, seg, 3, length[seg, 3], u) * _cheb(coef, seg, 1, length[seg, 1], u)
+            + _cheb(coef, seg, 4, length[seg, 4], u) * _cheb(coef, seg, 2, length[seg, 2], u))
+
+
+@jit_inline
 def _pair_forces(t, x, v, mode, t_start, period, seg_a, seg_b, coef, length, seg, pulses, active,
                  model, load, xi, backlash):
     """Meshing forces (entering pair, leaving pair), dimensionless."""
     phase = (t - t_start) / period
-    u = 2.0 * (phase - seg_a) / (seg_b - seg_a) - 1.0
-    u = min(1.0, max(-1.0, u))
+    u = _segment_coordinate(phase, seg_a, seg_b)
     kbar = _cheb(coef, seg, 0, length[seg, 0], u)
     if mode == SURFACE:
         fx = x - backlash
@@ -174,14 +211,14 @@ def _first_exit(x0, v0, x1, v1, h, mode, backlash, probes):
     if hit < 0.0:
         return -1.0
     lo, hi = prev, hit
-    for _ in range(80):
+    for _ in range(BISECTIONS):
         mid = 0.5 * (lo + hi)
         xm, _ = _hermite(x0, v0, x1, v1, h, mid)
         if _outside(xm, mode, backlash) != 0:
             hi = mid
         else:
             lo = mid
-        if hi - lo <= 1e-16:
+        if hi - lo <= THETA_RESOLUTION:
             break
     return hi
 
@@ -207,6 +244,43 @@ def _polish_crossing(t, x, v, boundary, mode, t_start, period, seg_a, seg_b, coe
     return t, v
 
 
+@jit_inline
+def _y2(y, h, k1):
+    return y + h * A21 * k1
+
+
+@jit_inline
+def _y3(y, h, k1, k2):
+    return y + h * (A31 * k1 + A32 * k2)
+
+
+@jit_inline
+def _y4(y, h, k1, k2, k3):
+    return y + h * (A41 * k1 + A42 * k2 + A43 * k3)
+
+
+@jit_inline
+def _y5(y, h, k1, k2, k3, k4):
+    return y + h * (A51 * k1 + A52 * k2 + A53 * k3 + A54 * k4)
+
+
+@jit_inline
+def _y6(y, h, k1, k2, k3, k4, k5):
+    return y + h * (A61 * k1 + A62 * k2 + A63 * k3 + A64 * k4 + A65 * k5)
+
+
+@jit_inline
+def _y_new(y, h, k1, k3, k4, k5, k6):
+    """The fifth-order solution of an RKF45 step."""
+    return y + h * (B1 * k1 + B3 * k3 + B4 * k4 + B5 * k5 + B6 * k6)
+
+
+@jit_inline
+def _y_error(h, k1, k3, k4, k5, k6):
+    """The difference of the fifth- and fourth-order solutions of an RKF45 step."""
+    return h * (E1 * k1 + E3 * k3 + E4 * k4 + E5 * k5 + E6 * k6)
+
+
 @jit
 def _rkf45(t, x, v, a0, h, mode, t_start, period, seg_a, seg_b, coef, length, seg, pulses, active,
            model, load, omega, xi, error, backlash, damp_free):
@@ -214,37 +288,28 @@ def _rkf45(t, x, v, a0, h, mode, t_start, period, seg_a, seg_b, coef, length, se
     one propagated (local extrapolation), and its difference to the fourth-order one
     (ex, ev), the error estimate of the step."""
     k1x, k1v = v, a0
-    x2, v2 = x + h * 0.25 * k1x, v + h * 0.25 * k1v
+    x2, v2 = _y2(x, h, k1x), _y2(v, h, k1v)
     k2x = v2
-    k2v = _accel(t + 0.25 * h, x2, v2, mode, t_start, period, seg_a, seg_b, coef, length, seg, pulses, active,
+    k2v = _accel(t + C2 * h, x2, v2, mode, t_start, period, seg_a, seg_b, coef, length, seg, pulses, active,
                  model, load, omega, xi, error, backlash, damp_free)
-    x3 = x + h * (3.0 / 32.0 * k1x + 9.0 / 32.0 * k2x)
-    v3 = v + h * (3.0 / 32.0 * k1v + 9.0 / 32.0 * k2v)
+    x3, v3 = _y3(x, h, k1x, k2x), _y3(v, h, k1v, k2v)
     k3x = v3
-    k3v = _accel(t + 0.375 * h, x3, v3, mode, t_start, period, seg_a, seg_b, coef, length, seg, pulses, active,
+    k3v = _accel(t + C3 * h, x3, v3, mode, t_start, period, seg_a, seg_b, coef, length, seg, pulses, active,
                  model, load, omega, xi, error, backlash, damp_free)
-    x4 = x + h * (1932.0 / 2197.0 * k1x - 7200.0 / 2197.0 * k2x + 7296.0 / 2197.0 * k3x)
-    v4 = v + h * (1932.0 / 2197.0 * k1v - 7200.0 / 2197.0 * k2v + 7296.0 / 2197.0 * k3v)
+    x4, v4 = _y4(x, h, k1x, k2x, k3x), _y4(v, h, k1v, k2v, k3v)
     k4x = v4
-    k4v = _accel(t + 12.0 / 13.0 * h, x4, v4, mode, t_start, period, seg_a, seg_b, coef, length, seg, pulses,
+    k4v = _accel(t + C4 * h, x4, v4, mode, t_start, period, seg_a, seg_b, coef, length, seg, pulses,
                  active, model, load, omega, xi, error, backlash, damp_free)
-    x5 = x + h * (439.0 / 216.0 * k1x - 8.0 * k2x + 3680.0 / 513.0 * k3x - 845.0 / 4104.0 * k4x)
-    v5 = v + h * (439.0 / 216.0 * k1v - 8.0 * k2v + 3680.0 / 513.0 * k3v - 845.0 / 4104.0 * k4v)
+    x5, v5 = _y5(x, h, k1x, k2x, k3x, k4x), _y5(v, h, k1v, k2v, k3v, k4v)
     k5x = v5
-    k5v = _accel(t + h, x5, v5, mode, t_start, period, seg_a, seg_b, coef, length, seg, pulses, active,
+    k5v = _accel(t + C5 * h, x5, v5, mode, t_start, period, seg_a, seg_b, coef, length, seg, pulses, active,
                  model, load, omega, xi, error, backlash, damp_free)
-    x6 = x + h * (-8.0 / 27.0 * k1x + 2.0 * k2x - 3544.0 / 2565.0 * k3x + 1859.0 / 4104.0 * k4x - 11.0 / 40.0 * k5x)
-    v6 = v + h * (-8.0 / 27.0 * k1v + 2.0 * k2v - 3544.0 / 2565.0 * k3v + 1859.0 / 4104.0 * k4v - 11.0 / 40.0 * k5v)
+    x6, v6 = _y6(x, h, k1x, k2x, k3x, k4x, k5x), _y6(v, h, k1v, k2v, k3v, k4v, k5v)
     k6x = v6
-    k6v = _accel(t + 0.5 * h, x6, v6, mode, t_start, period, seg_a, seg_b, coef, length, seg, pulses, active,
+    k6v = _accel(t + C6 * h, x6, v6, mode, t_start, period, seg_a, seg_b, coef, length, seg, pulses, active,
                  model, load, omega, xi, error, backlash, damp_free)
-    xn = x + h * (16.0 / 135.0 * k1x + 6656.0 / 12825.0 * k3x + 28561.0 / 56430.0 * k4x - 0.18 * k5x
-                  + 2.0 / 55.0 * k6x)
-    vn = v + h * (16.0 / 135.0 * k1v + 6656.0 / 12825.0 * k3v + 28561.0 / 56430.0 * k4v - 0.18 * k5v
-                  + 2.0 / 55.0 * k6v)
-    ex = h * (1.0 / 360.0 * k1x - 128.0 / 4275.0 * k3x - 2197.0 / 75240.0 * k4x + 0.02 * k5x + 2.0 / 55.0 * k6x)
-    evv = h * (1.0 / 360.0 * k1v - 128.0 / 4275.0 * k3v - 2197.0 / 75240.0 * k4v + 0.02 * k5v + 2.0 / 55.0 * k6v)
-    return xn, vn, ex, evv
+    return (_y_new(x, h, k1x, k3x, k4x, k5x, k6x), _y_new(v, h, k1v, k3v, k4v, k5v, k6v),
+            _y_error(h, k1x, k3x, k4x, k5x, k6x), _y_error(h, k1v, k3v, k4v, k5v, k6v))
 
 
 @jit
@@ -254,11 +319,8 @@ def _boundary_impact(t, v, boundary, t_start, period, seg_a, seg_b, coef, length
 
     Returns (new velocity, new mode, outcome, kind, F_max)."""
     excitation = load + error * omega * omega * math.cos(omega * t)
-    phase = (t - t_start) / period
-    u = min(1.0, max(-1.0, 2.0 * (phase - seg_a) / (seg_b - seg_a) - 1.0))
-    k_contact = _cheb(coef, seg, 0, length[seg, 0], u) * (
-        _cheb(coef, seg, 3, length[seg, 3], u) * _cheb(coef, seg, 1, length[seg, 1], u)
-        + _cheb(coef, seg, 4, length[seg, 4], u) * _cheb(coef, seg, 2, length[seg, 2], u))
+    u = _segment_coordinate((t - t_start) / period, seg_a, seg_b)
+    k_contact = _cheb(coef, seg, 0, length[seg, 0], u) * _contact_weight(coef, length, seg, u)
     f_max = abs(v) * math.sqrt(max(k_contact, 0.0) * 3.0 / (3.0 + 2.0 * hysteresis))
     if boundary > 0:
         contact, kind = SURFACE, SURFACE_BOUNDARY
@@ -268,7 +330,7 @@ def _boundary_impact(t, v, boundary, t_start, period, seg_a, seg_b, coef, length
         rebound = (f_max < -excitation) if boundary_rule == 1 else (f_max > -excitation)
     # below this rebound speed the flight height v^2 / (2 |F_d|) is lost in the rounding of x = D,
     # so a chattering sequence could not resolve its flights: it ends in contact
-    floor = math.sqrt(2.0 * abs(excitation) * 64.0 * 2.220446049250313e-16 * max(1.0, abs(boundary)))
+    floor = math.sqrt(2.0 * abs(excitation) * ROUNDING_ULPS * EPSILON * max(1.0, abs(boundary)))
     if rebound and restitution * abs(v) > max(chatter_velocity, floor):
         return -restitution * v, DISENGAGED, REBOUND, kind, f_max
     if rebound:
@@ -279,49 +341,38 @@ def _boundary_impact(t, v, boundary, t_start, period, seg_a, seg_b, coef, length
 @jit_inline
 def _jacobian(t, mode, t_start, period, seg_a, seg_b, coef, length, seg, model, xi, damp_free):
     """(kx, kv) = (dF/dx, dF/dv) of x'' = -F in ``mode`` at t: J = [[0, 1], [-kx, -kv]]."""
-    phase = (t - t_start) / period
-    u = 2.0 * (phase - seg_a) / (seg_b - seg_a) - 1.0
-    u = min(1.0, max(-1.0, u))
+    u = _segment_coordinate((t - t_start) / period, seg_a, seg_b)
     kbar = _cheb(coef, seg, 0, length[seg, 0], u)
     if model == IMPACT_FREE:
         return (0.0 if mode == DISENGAGED else kbar), xi
     if mode == DISENGAGED:
         return 0.0, (xi if damp_free else 0.0)
-    s = (_cheb(coef, seg, 3, length[seg, 3], u) * _cheb(coef, seg, 1, length[seg, 1], u)
-         + _cheb(coef, seg, 4, length[seg, 4], u) * _cheb(coef, seg, 2, length[seg, 2], u))
+    s = _contact_weight(coef, length, seg, u)
     return kbar * s, xi * s
 
 
 @jit_inline
 def _tangent_rkf45(h, kx, kv, px, pv):
     """The RKF45 fifth-order step of d/dt (px, pv) = (pv, -kx_i px - kv_i pv) with the
-    Jacobians kx, kv at the six stage times t + (0, 1/4, 3/8, 12/13, 1, 1/2) h."""
+    Jacobians kx, kv at the six stage times t + (0, C2, ..., C6) h."""
     k1x = pv
     k1v = -kx[0] * px - kv[0] * pv
-    x2, v2 = px + h * 0.25 * k1x, pv + h * 0.25 * k1v
+    x2, v2 = _y2(px, h, k1x), _y2(pv, h, k1v)
     k2x = v2
     k2v = -kx[1] * x2 - kv[1] * v2
-    x3 = px + h * (3.0 / 32.0 * k1x + 9.0 / 32.0 * k2x)
-    v3 = pv + h * (3.0 / 32.0 * k1v + 9.0 / 32.0 * k2v)
+    x3, v3 = _y3(px, h, k1x, k2x), _y3(pv, h, k1v, k2v)
     k3x = v3
     k3v = -kx[2] * x3 - kv[2] * v3
-    x4 = px + h * (1932.0 / 2197.0 * k1x - 7200.0 / 2197.0 * k2x + 7296.0 / 2197.0 * k3x)
-    v4 = pv + h * (1932.0 / 2197.0 * k1v - 7200.0 / 2197.0 * k2v + 7296.0 / 2197.0 * k3v)
+    x4, v4 = _y4(px, h, k1x, k2x, k3x), _y4(pv, h, k1v, k2v, k3v)
     k4x = v4
     k4v = -kx[3] * x4 - kv[3] * v4
-    x5 = px + h * (439.0 / 216.0 * k1x - 8.0 * k2x + 3680.0 / 513.0 * k3x - 845.0 / 4104.0 * k4x)
-    v5 = pv + h * (439.0 / 216.0 * k1v - 8.0 * k2v + 3680.0 / 513.0 * k3v - 845.0 / 4104.0 * k4v)
+    x5, v5 = _y5(px, h, k1x, k2x, k3x, k4x), _y5(pv, h, k1v, k2v, k3v, k4v)
     k5x = v5
     k5v = -kx[4] * x5 - kv[4] * v5
-    x6 = px + h * (-8.0 / 27.0 * k1x + 2.0 * k2x - 3544.0 / 2565.0 * k3x + 1859.0 / 4104.0 * k4x - 11.0 / 40.0 * k5x)
-    v6 = pv + h * (-8.0 / 27.0 * k1v + 2.0 * k2v - 3544.0 / 2565.0 * k3v + 1859.0 / 4104.0 * k4v - 11.0 / 40.0 * k5v)
+    x6, v6 = _y6(px, h, k1x, k2x, k3x, k4x, k5x), _y6(pv, h, k1v, k2v, k3v, k4v, k5v)
     k6x = v6
     k6v = -kx[5] * x6 - kv[5] * v6
-    xn = px + h * (16.0 / 135.0 * k1x + 6656.0 / 12825.0 * k3x + 28561.0 / 56430.0 * k4x - 0.18 * k5x
-                   + 2.0 / 55.0 * k6x)
-    vn = pv + h * (16.0 / 135.0 * k1v + 6656.0 / 12825.0 * k3v + 28561.0 / 56430.0 * k4v - 0.18 * k5v
-                   + 2.0 / 55.0 * k6v)
-    return xn, vn
+    return _y_new(px, h, k1x, k3x, k4x, k5x, k6x), _y_new(pv, h, k1v, k3v, k4v, k5v, k6v)
 
 
 @jit_inline
@@ -376,17 +427,17 @@ def integrate(model, load, omega, xi, error, backlash, restitution, hysteresis, 
     active = np.zeros(pulses.shape[0], dtype=np.bool_)
     kx = np.empty(6)
     kv = np.empty(6)
-    stage = np.array([0.0, 0.25, 0.375, 12.0 / 13.0, 1.0, 0.5])
-    # RKF45 fifth-order weights (the quadrature of trace J on a step)
-    weight = np.array([16.0 / 135.0, 0.0, 6656.0 / 12825.0, 28561.0 / 56430.0, -0.18, 2.0 / 55.0])
+    stage = np.array([0.0, C2, C3, C4, C5, C6])
+    # the fifth-order weights (the quadrature of trace J on a step)
+    weight = np.array([B1, 0.0, B3, B4, B5, B6])
     # tangent matrix [[p11, p12], [p21, p22]] (columns: the two tangent vectors)
     p11, p21, p12, p22 = 1.0, 0.0, 0.0, 1.0
     singular = False            # a stick (det S = 0) in the current period
     done = 0
 
     x, v, mode = x0, v0, mode0
-    h = period / (fixed_steps if fixed_steps > 0 else 64.0)
-    h_min = 1e-14 * period
+    h = period / (fixed_steps if fixed_steps > 0 else FIRST_STEPS)
+    h_min = H_MIN * period
     n_samples = 0
     n_log = 0
     run = 0
@@ -399,7 +450,7 @@ def integrate(model, load, omega, xi, error, backlash, restitution, hysteresis, 
         sampled = k >= transient
         if sampled and restart:
             t_start = 0.0
-            h = period / (fixed_steps if fixed_steps > 0 else 64.0)
+            h = period / (fixed_steps if fixed_steps > 0 else FIRST_STEPS)
         else:
             t_start = k * period
         next_sample = 0
@@ -446,12 +497,12 @@ def integrate(model, load, omega, xi, error, backlash, restitution, hysteresis, 
                     counts[C_EVALS] += 5
                     err = max(abs(ex) / (atol + rtol * max(abs(x1), abs(x))),
                               abs(evv) / (atol + rtol * max(abs(v1), abs(v))))
-                if not (err == err) or abs(x1) > 1e8:
+                if not (err == err) or abs(x1) > DIVERGED_X:
                     status = DIVERGED
                     break
                 if err > 1.0:
                     counts[C_REJECTED] += 1
-                    h = hs * max(0.2, 0.9 * err ** -0.2)
+                    h = hs * max(SHRINK_MIN, SAFETY * err ** ORDER_EXPONENT)
                     if h < h_min:
                         status = STEP_UNDERFLOW
                         break
@@ -463,7 +514,7 @@ def integrate(model, load, omega, xi, error, backlash, restitution, hysteresis, 
                 reach = 0.5 * hs * (abs(v) + abs(v1))
                 if min(abs(x - backlash), abs(x + backlash), abs(x1 - backlash), abs(x1 + backlash)) <= reach \
                         or _outside(x1, mode, backlash) != 0:
-                    theta = _first_exit(x, v, x1, v1, hs, mode, backlash, 8)
+                    theta = _first_exit(x, v, x1, v1, hs, mode, backlash, PROBES)
                 t_new = t + hs
                 boundary = backlash
                 if theta > 0.0:
@@ -505,7 +556,7 @@ def integrate(model, load, omega, xi, error, backlash, restitution, hysteresis, 
                         p11, p21 = _tangent_rkf45(dtt, kx, kv, p11, p21)
                         p12, p22 = _tangent_rkf45(dtt, kx, kv, p12, p22)
                         sums[S_TRACE] -= dtt * quad
-                    if not (abs(p11) + abs(p21) + abs(p12) + abs(p22) < 1e300):
+                    if not (abs(p11) + abs(p21) + abs(p12) + abs(p22) < DIVERGED_TANGENT):
                         status = DIVERGED
                         break
                 # samples in [t, t_new]
@@ -531,7 +582,7 @@ def integrate(model, load, omega, xi, error, backlash, restitution, hysteresis, 
                 counts[C_STEPS] += 1
                 if t_new - t <= 1e-15 * period:
                     stalls += 1
-                    if stalls > 100:
+                    if stalls > STALLS:
                         status = STEP_UNDERFLOW
                         break
                 else:
@@ -592,7 +643,7 @@ def integrate(model, load, omega, xi, error, backlash, restitution, hysteresis, 
                 elif fixed_steps > 0:
                     h = period / fixed_steps
                 elif not truncated:
-                    h = hs * min(4.0, 0.9 * max(err, 1e-10) ** -0.2)
+                    h = hs * min(GROW_MAX, SAFETY * max(err, ERROR_FLOOR) ** ORDER_EXPONENT)
             if status != OK:
                 break
             t = tb

@@ -393,6 +393,70 @@ def _tangent_rk4(h, kx0, kv0, kx1, kv1, kx2, kv2, px, pv):
 
 
 @jit
+def _time_events(breaks, pulses):
+    """The sorted phases in [0, 1] where a step must end: the table segment boundaries and
+    the start and end of every switching pulse."""
+    ev = np.empty(breaks.size + 2 * pulses.shape[0])
+    n_ev = 0
+    for i in range(breaks.size):
+        ev[n_ev] = breaks[i]
+        n_ev += 1
+    for j in range(pulses.shape[0]):
+        ev[n_ev] = pulses[j, 0]
+        ev[n_ev + 1] = min(1.0, pulses[j, 0] + pulses[j, 1])
+        n_ev += 2
+    return np.unique(ev[:n_ev])
+
+
+@jit_inline
+def _saltation(p11, p21, p12, p22, r, c):
+    """The tangent matrix after a state event: S P with the saltation matrix
+    S = [[r, 0], [c, r]], r the velocity factor of the event and c = (a+ - r a-) / v-
+    (Mueller 1995)."""
+    return r * p11, c * p11 + r * p21, r * p12, c * p12 + r * p22
+
+
+@jit_inline
+def _qr(p11, p21, p12, p22, r11, singular):
+    """P = Q R at a period end, Gram-Schmidt on the first column and R22 = det / R11 (exact
+    in 2-D): (ln R11, ln |R22| (-inf when a stick made P singular: after it the columns are
+    parallel up to round-off), Q) with R11 = ``r11`` = |first column| > 0."""
+    det = p11 * p22 - p12 * p21
+    q1x, q1y = p11 / r11, p21 / r11
+    log_r22 = math.log(abs(det) / r11) if det != 0.0 and not singular else -math.inf
+    sgn = 1.0 if det >= 0.0 else -1.0
+    return math.log(r11), log_r22, q1x, q1y, -sgn * q1y, sgn * q1x
+
+
+@jit_inline
+def _write_samples(t, t_new, x, v, x1, v1, mode, t_start, period, seg_a, seg_b, coef, length, seg, pulses, active,
+                   model, load, xi, backlash, samples_per_period, next_sample, n_samples,
+                   out_t, out_y, out_mode, out_force):
+    """The samples of the period that fall in the step [t, t_new] from (x, v) to (x1, v1),
+    on its cubic Hermite interpolant, with the pair forces there; returns the counts
+    (samples written, next sample of the period)."""
+    while next_sample < samples_per_period:
+        ts = t_start + next_sample * period / samples_per_period
+        if ts > t_new:
+            break
+        if ts >= t:
+            xs, vs = x1, v1
+            if t_new > t:
+                xs, vs = _hermite(x, v, x1, v1, t_new - t, (ts - t) / (t_new - t))
+            f0, f1 = _pair_forces(ts, xs, vs, mode, t_start, period, seg_a, seg_b, coef, length,
+                                  seg, pulses, active, model, load, xi, backlash)
+            out_t[n_samples] = ts
+            out_y[n_samples, 0] = xs
+            out_y[n_samples, 1] = vs
+            out_mode[n_samples] = mode
+            out_force[n_samples, 0] = f0
+            out_force[n_samples, 1] = f1
+            n_samples += 1
+        next_sample += 1
+    return n_samples, next_sample
+
+
+@jit
 def integrate(model, load, omega, xi, error, backlash, restitution, hysteresis, boundary_rule,
               damp_free, breaks, coef, length, pulses, x0, v0, mode0, periods, transient, samples_per_period,
               rtol, atol, max_steps, chatter_velocity, fixed_steps, restart, tangent,
@@ -413,17 +477,7 @@ def integrate(model, load, omega, xi, error, backlash, restitution, hysteresis, 
     """
     period = 2.0 * math.pi / omega
     n_seg = breaks.size - 1
-    # time events of one period: segment boundaries and pulse windows
-    ev = np.empty(breaks.size + 2 * pulses.shape[0])
-    n_ev = 0
-    for i in range(breaks.size):
-        ev[n_ev] = breaks[i]
-        n_ev += 1
-    for j in range(pulses.shape[0]):
-        ev[n_ev] = pulses[j, 0]
-        ev[n_ev + 1] = min(1.0, pulses[j, 0] + pulses[j, 1])
-        n_ev += 2
-    ev = np.unique(ev[:n_ev])
+    ev = _time_events(breaks, pulses)
     active = np.zeros(pulses.shape[0], dtype=np.bool_)
     kx = np.empty(6)
     kv = np.empty(6)
@@ -559,26 +613,11 @@ def integrate(model, load, omega, xi, error, backlash, restitution, hysteresis, 
                     if not (abs(p11) + abs(p21) + abs(p12) + abs(p22) < DIVERGED_TANGENT):
                         status = DIVERGED
                         break
-                # samples in [t, t_new]
                 if sampled:
-                    while next_sample < samples_per_period:
-                        ts = t_start + next_sample * period / samples_per_period
-                        if ts > t_new:
-                            break
-                        if ts >= t:
-                            xs, vs = x1, v1
-                            if t_new > t:
-                                xs, vs = _hermite(x, v, x1, v1, t_new - t, (ts - t) / (t_new - t))
-                            f0, f1 = _pair_forces(ts, xs, vs, mode, t_start, period, seg_a, seg_b, coef, length,
-                                                  seg, pulses, active, model, load, xi, backlash)
-                            out_t[n_samples] = ts
-                            out_y[n_samples, 0] = xs
-                            out_y[n_samples, 1] = vs
-                            out_mode[n_samples] = mode
-                            out_force[n_samples, 0] = f0
-                            out_force[n_samples, 1] = f1
-                            n_samples += 1
-                        next_sample += 1
+                    n_samples, next_sample = _write_samples(
+                        t, t_new, x, v, x1, v1, mode, t_start, period, seg_a, seg_b, coef, length, seg, pulses,
+                        active, model, load, xi, backlash, samples_per_period, next_sample, n_samples,
+                        out_t, out_y, out_mode, out_force)
                 counts[C_STEPS] += 1
                 if t_new - t <= 1e-15 * period:
                     stalls += 1
@@ -631,10 +670,7 @@ def integrate(model, load, omega, xi, error, backlash, restitution, hysteresis, 
                         if v_minus == 0.0:
                             events[E_GRAZING] += 1
                         elif tangent:
-                            # saltation matrix S = [[r, 0], [c, r]], c = (a+ - r a-) / v-
-                            c = (a0 - r * a_minus) / v_minus
-                            p21, p22 = c * p11 + r * p21, c * p12 + r * p22
-                            p11, p12 = r * p11, r * p12
+                            p11, p21, p12, p22 = _saltation(p11, p21, p12, p22, r, (a0 - r * a_minus) / v_minus)
                             if r != 0.0:
                                 sums[S_LOG_RESET] += math.log(abs(r))
                             else:
@@ -653,20 +689,12 @@ def integrate(model, load, omega, xi, error, backlash, restitution, hysteresis, 
         poincare[k + 1, 1] = v
         poincare_mode[k + 1] = mode
         if tangent and sampled:
-            # P = Q R: Gram-Schmidt on the first column, R22 = det / R11 (exact in 2-D)
             r11 = math.hypot(p11, p21)
-            det = p11 * p22 - p12 * p21
             if not (r11 > 0.0 and r11 < math.inf):
                 status = DIVERGED
                 break
-            q1x, q1y = p11 / r11, p21 / r11
-            growth[done, 0] = math.log(r11)
-            # after a stick the columns are parallel up to round-off: the map is singular
-            growth[done, 1] = math.log(abs(det) / r11) if det != 0.0 and not singular else -math.inf
+            growth[done, 0], growth[done, 1], p11, p21, p12, p22 = _qr(p11, p21, p12, p22, r11, singular)
             singular = False
-            sgn = 1.0 if det >= 0.0 else -1.0
-            p11, p21 = q1x, q1y
-            p12, p22 = -sgn * q1y, sgn * q1x
             done += 1
     counts[C_LOG] = n_log
     return status, n_samples, done

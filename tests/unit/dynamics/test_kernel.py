@@ -428,9 +428,12 @@ def test_invalid_integration_settings(kwargs, field):
 
 
 def test_tolerance_ends_are_accepted():
-    """The command line passes atol = rtol / 100, so rtol's whole range is usable there."""
+    """The command line passes atol = rtol / 100, so rtol's whole range is usable there;
+    the counts' lower ends too (no samples and no impact log: a Poincare-only run)."""
     for rtol in (TOLERANCES["rtol"].low, TOLERANCES["rtol"].high):
         Integration(rtol=rtol, atol=rtol * 1e-2)
+    Integration(max_steps=1, samples_per_period=0, log_capacity=0, fixed_steps=0)
+    Integration(max_steps=10**10, samples_per_period=10**4, log_capacity=10**7, fixed_steps=10**6)
 
 
 CORNERS = list(itertools.product(*[(RANGES[n].low, RANGES[n].high) for n in ("load", "omega", "damping", "error",

@@ -185,7 +185,9 @@ def test_an_error_inside_a_worker_process_is_one_line(tmp_path):
 
 
 def test_ctrl_c_is_one_line_and_the_sweep_resumes(tmp_path):
-    proc = start(*SWEEP, "--out", "c.nc", cwd=tmp_path)
+    # five times SWEEP's values: the interrupt comes after the first chunk, long before the end
+    # even on a loaded machine (with 96 values a starved test once saw the sweep finish first)
+    proc = start(*SWEEP[:3], "--num", "480", *SWEEP[5:], "--out", "c.nc", cwd=tmp_path)
     store = tmp_path / "c.nc.chunks" / "impact"
     assert _wait_for(lambda: _done(store) >= 1 or proc.poll() is not None)
     proc.send_signal(signal.SIGINT)

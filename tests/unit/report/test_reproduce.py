@@ -43,7 +43,10 @@ def calls(monkeypatch):
 ])
 def test_every_section_is_asked_for_its_mode_sizes(calls, quick, sizes):
     todo = rp._sections(quick)
-    assert len(todo) == len(BUILDERS)
+    assert [name for name, _ in todo] == [         # the progress bar's labels
+        "geometry and zones", "mesh stiffness", "load sharing", "friction", "impact methods (Table 2)",
+        "switching impacts (Tables 3-5)", "Cases 1-4 (section 4.3)", "transient (sections 4.4, 4.7)",
+        "boundary impacts (Table 6)", "bifurcation diagrams (Tables 7-10)"]
     for _, build in todo:
         build()
     assert calls == {**{name: () for name in BUILDERS}, **sizes}

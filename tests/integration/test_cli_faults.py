@@ -34,6 +34,14 @@ def _done(store: Path) -> int:
         return 0
 
 
+def _started(store: Path) -> bool:
+    """Whether a task of the sweep store has finished, read from the files alone: the chunk
+    of the ``done`` flags is written with the first finished task (zarr is not used here:
+    an earlier test's damaged store can leave its event loop unusable in this process)."""
+    done = store / "done"
+    return done.is_dir() and any(p.is_file() and p.name != "zarr.json" for p in done.rglob("*"))
+
+
 def _wait_for(condition, timeout: float = 120.0) -> bool:
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
@@ -115,7 +123,7 @@ def test_two_runs_on_one_output_exclude_each_other(tmp_path):
 def _interrupted_store(tmp_path) -> Path:
     proc = start(*SWEEP, "--out", "d.nc", cwd=tmp_path)
     store = tmp_path / "d.nc.chunks" / "impact"
-    assert _wait_for(lambda: _done(store) >= 1 or proc.poll() is not None)
+    assert _wait_for(lambda: _started(store) or proc.poll() is not None)
     proc.send_signal(signal.SIGKILL)
     proc.wait()
     assert _done(store) >= 1
@@ -189,7 +197,7 @@ def test_ctrl_c_is_one_line_and_the_sweep_resumes(tmp_path):
     # even on a loaded machine (with 96 values a starved test once saw the sweep finish first)
     proc = start(*SWEEP[:3], "--num", "480", *SWEEP[5:], "--out", "c.nc", cwd=tmp_path)
     store = tmp_path / "c.nc.chunks" / "impact"
-    assert _wait_for(lambda: _done(store) >= 1 or proc.poll() is not None)
+    assert _wait_for(lambda: _started(store) or proc.poll() is not None)
     proc.send_signal(signal.SIGINT)
     out, err = proc.communicate(timeout=60)
     assert proc.returncode == 130, err

@@ -512,14 +512,14 @@ def simulate(model: Annotated[str, typer.Option(help="impact (with tooth meshing
              periods: Annotated[int, typer.Option(help="sampled mesh periods after the transient")] = 100,
              transient: TransientOpt = 300,
              friction: Annotated[bool, typer.Option("--friction/--no-friction", help="friction factors of the impact model")] = True,
-             boundary_rule: Annotated[str, typer.Option(help="tooth back boundary rule: symmetric or paper")] = "symmetric",
+             boundary_law: Annotated[str, typer.Option(help="boundary impact law: force, paper, rebound or absorb")] = "force",
              rtol: Annotated[float, typer.Option(help="relative tolerance of the integrator")] = 1e-10,
              config: ConfigOpt = None,
              out_file: Annotated[Optional[Path], typer.Option("--out", help="write the trajectory to this netCDF file")] = None,
              plot: Annotated[Optional[str], typer.Option("--plot", help="PREFIX: writes PREFIX_phase.png, _poincare, _force, _time")] = None,
              as_json: JsonOpt = False, overwrite: OverwriteOpt = False) -> None:
     """One trajectory: phase portrait, Poincare map, force-time diagram, period, boundary impacts."""
-    from geardyn.dynamics.models import BoundaryRule, ImpactFreeModel, ImpactModel, MeshExcitation, StiffnessModel
+    from geardyn.dynamics.models import ImpactFreeModel, ImpactModel, MeshExcitation, StiffnessModel
     from geardyn.dynamics.simulate import Integration
     from geardyn.dynamics.simulate import simulate as run
     from geardyn.dynamics.steady_state import boundary_impacts, detect_period, motion_type, steady_state_cycles
@@ -527,7 +527,9 @@ def simulate(model: Annotated[str, typer.Option(help="impact (with tooth meshing
     if model not in ("impact", "impact-free"):
         raise InvalidParameter("model", f"must be 'impact' or 'impact-free', got {model!r}")
     _flag("stiffness", stiffness, StiffnessModel)
-    _flag("boundary_rule", boundary_rule, BoundaryRule)
+    from geardyn.dynamics.codes import BoundaryLaw
+
+    BoundaryLaw.parse(boundary_law, "boundary_law")
     if plot is not None and (plot.endswith(("/", "\\")) or Path(plot).name in ("", ".", "..")):
         raise InvalidParameter("plot", f"must be a file name prefix such as case2, got {plot!r}")
     plot_targets = {} if plot is None else {k: Target(Path(f"{plot}_{k}.png"), "plot", "plot")
@@ -537,7 +539,7 @@ def simulate(model: Annotated[str, typer.Option(help="impact (with tooth meshing
     gp = _config(config).gear_pair()
     params = _dimensionless(load, omega, damping, error, backlash, restitution)
     excitation = MeshExcitation(pair=gp, stiffness=stiffness, stiffness_ratio=stiffness_ratio, friction=friction)
-    m = ImpactModel(excitation, boundary_rule=boundary_rule) if model == "impact" else ImpactFreeModel(excitation)
+    m = ImpactModel(excitation, boundary_law=boundary_law) if model == "impact" else ImpactFreeModel(excitation)
     tr = run(m, params, periods=periods, transient=transient, x0=x0, integration=Integration(rtol=rtol, atol=rtol * 1e-2))
     period = detect_period(tr.poincare[transient:])
     steady = steady_state_cycles(tr.poincare, period)
@@ -555,7 +557,7 @@ def simulate(model: Annotated[str, typer.Option(help="impact (with tooth meshing
     if out_target is not None:
         from geardyn.io.datasets import trajectory_dataset, write_dataset
 
-        write_dataset(trajectory_dataset(tr, stiffness=stiffness, friction=friction, boundary_rule=boundary_rule),
+        write_dataset(trajectory_dataset(tr, stiffness=stiffness, friction=friction, boundary_law=boundary_law),
                       out_target)
         payload["out"] = str(out_file)
     if plot_targets:

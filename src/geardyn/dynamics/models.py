@@ -36,8 +36,8 @@ import numpy as np
 from geardyn.dynamics.tables import PhaseTables, tabulate
 from geardyn.parameters.dimensionless import DimensionlessParameters
 from geardyn.parameters.paper import PAPER_POWER_W, PAPER_SPEEDS_RPM, table1_pair
-from geardyn.physics.contact import HysteresisLaw
-from geardyn.dynamics.codes import ImpactKind, ModelKind
+from geardyn.physics.contact import CONTACT_RANGES, HysteresisLaw
+from geardyn.dynamics.codes import BoundaryLaw, DampingRule, ImpactKind, ModelKind, PulseTime, StartState
 from geardyn.physics.errors import InvalidParameter
 from geardyn.physics.friction import contact_conditions
 from geardyn.physics.gear import GearPair
@@ -55,11 +55,6 @@ class StiffnessModel(str, enum.Enum):
     TVMS = "tvms"          # the potential-energy mesh stiffness of the pair, mean 1
     SQUARE = "square"      # double / single-tooth values with a given ratio, mean 1
     HARMONIC = "harmonic"  # 1 + a cos(2 pi (phase - centre of the double zone))
-
-
-class BoundaryRule(str, enum.Enum):
-    SYMMETRIC = "symmetric"
-    PAPER = "paper"
 
 
 @dataclass(frozen=True)
@@ -196,24 +191,57 @@ class ImpactFreeModel:
 
 @dataclass(frozen=True)
 class ImpactModel:
-    """The model with tooth switching and boundary impacts (paper 4.1)."""
+    """The model with tooth switching and boundary impacts (paper 4.1), with every reading
+    of section 4.1 as an option (docs/model.md 7.3): the switching pulses on or off and
+    the time base of their width, the boundary law, the restitution of the boundary
+    impacts (None: the parameters' restitution, which the switching pulses use), the
+    hysteresis law of the impact force, the damping rule and whether damping acts in the
+    backlash."""
 
     excitation: MeshExcitation = field(default_factory=MeshExcitation)
     switching: bool = True
-    boundary_rule: BoundaryRule = BoundaryRule.SYMMETRIC
+    pulse_time: PulseTime = PulseTime.REFERENCE
+    boundary_law: BoundaryLaw = BoundaryLaw.FORCE
+    boundary_restitution: float | None = None
     hysteresis: HysteresisLaw = HysteresisLaw.LANKARANI_NIKRAVESH
+    damping_rule: DampingRule = DampingRule.SHARED
     damping_in_backlash: bool = True
     name: str = field(default="impact", init=False)
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "boundary_rule", BoundaryRule(self.boundary_rule))
+        for name, codes in (("pulse_time", PulseTime), ("boundary_law", BoundaryLaw), ("damping_rule", DampingRule)):
+            object.__setattr__(self, name, codes.parse(getattr(self, name), name))
         object.__setattr__(self, "hysteresis", HysteresisLaw(self.hysteresis))
+        for name in ("switching", "damping_in_backlash"):
+            if not isinstance(getattr(self, name), bool):
+                raise InvalidParameter(name, f"must be true or false, got {getattr(self, name)!r}")
+        if self.boundary_restitution is not None:
+            object.__setattr__(self, "boundary_restitution",
+                               CONTACT_RANGES["restitution"].check("boundary_restitution", self.boundary_restitution))
 
     def kernel_arguments(self, p: DimensionlessParameters) -> KernelArguments:
         t = phase_tables(self.excitation)
         pulses = (switching_pulses(self.excitation, p.restitution, self.hysteresis) if self.switching
                   else np.zeros((0, 5)))
-        return KernelArguments(int(ModelKind.WITH_IMPACTS), p.load, p.omega, p.damping, p.error, p.backlash, p.restitution,
+        return KernelArguments(int(ModelKind.IMPACT), p.load, p.omega, p.damping, p.error, p.backlash, p.restitution,
                                self.hysteresis.factor(p.restitution),
-                               0 if self.boundary_rule is BoundaryRule.SYMMETRIC else 1,
+                               int(self.boundary_law),
                                self.damping_in_backlash, t.breaks, t.coef, t.length, pulses)
+
+
+def contact_stiffness(model: ImpactFreeModel | ImpactModel, phase: float) -> float:
+    """k_c at a mesh phase: kbar for the impact-free model, kbar sum_c h_c L_c for the impact
+    model (the stiffness that the boundary impact force and the static contact see)."""
+    kbar, share_e, share_l, friction_e, friction_l = phase_tables(model.excitation)(phase)[:, 0]
+    if isinstance(model, ImpactFreeModel):
+        return float(kbar)
+    return float(kbar * (friction_e * share_e + friction_l * share_l))
+
+
+def start_point(model: ImpactFreeModel | ImpactModel, params: DimensionlessParameters,
+                start: StartState | str = StartState.REST) -> tuple[float, float]:
+    """The state (x, x') at tau = 0 of a :class:`~geardyn.dynamics.codes.StartState`: at
+    rest in the backlash (0, 0), or in static tooth surface contact (D + F / k_c(0), 0)."""
+    if StartState.parse(start, "start_state") is StartState.REST:
+        return 0.0, 0.0
+    return params.backlash + params.load / contact_stiffness(model, 0.0), 0.0

@@ -9,32 +9,55 @@ from __future__ import annotations
 import contextvars
 import functools
 import logging
-import math
 import sys
 import warnings
 from contextlib import ExitStack
 from pathlib import Path
-from typing import Annotated, Optional
+from typing import Annotated
 
 import numpy as np
 import typer
 from rich.console import Console
 from rich.table import Table
 from rich.text import Text
+from typer.core import TyperGroup
 
+from geardyn.cli_options import (
+    BoundaryLawOpt,
+    BoundaryRestitutionOpt,
+    ContinuationChoice,
+    DampingInBacklashOpt,
+    DampingRuleOpt,
+    FrictionOpt,
+    LawOpt,
+    ModelChoice,
+    ModelOptions,
+    ModelsChoice,
+    PulseTimeOpt,
+    RtolOpt,
+    StartStateOpt,
+    StiffnessOpt,
+    StiffnessRatioOpt,
+    SwitchingOpt,
+    VaryChoice,
+    X0Opt,
+    build_models,
+    choices,
+    initial_state,
+)
 from geardyn.io.outputs import Target, claim
 from geardyn.parameters.config import GearConfig, load_config
 from geardyn.parameters.paper import PAPER_POWER_W, table1_config
+from geardyn.physics.contact import EXPONENTS, ContactStiffness, HysteresisLaw
 from geardyn.physics.errors import GeardynWarning, InvalidParameter, check_count
+from geardyn.physics.switching import SwitchingReading
 
-app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_enable=False,
-                  help="Spur gear pair meshing parameters, tooth meshing impacts and nonlinear dynamics.")
 err = Console(stderr=True)
 out = Console()
 
-ConfigOpt = Annotated[Optional[Path], typer.Option("--config", help="gear pair TOML file (default: the paper's Table 1)")]
+ConfigOpt = Annotated[Path | None, typer.Option("--config", help="gear pair TOML file (default: the paper's Table 1)")]
 JsonOpt = Annotated[bool, typer.Option("--json", help="print a machine-readable result on stdout")]
-PlotOpt = Annotated[Optional[Path], typer.Option("--plot", help="also draw the result into this PNG file")]
+PlotOpt = Annotated[Path | None, typer.Option("--plot", help="also draw the result into this PNG file")]
 OverwriteOpt = Annotated[bool, typer.Option("--overwrite", help="replace an earlier geardyn result of the same kind "
                                                                 "at --out / --plot (never anything else)")]
 LoadOpt = Annotated[float, typer.Option("--load", help="dimensionless load F")]
@@ -44,8 +67,8 @@ ErrorOpt = Annotated[float, typer.Option("--error", help="dimensionless transmis
 BacklashOpt = Annotated[float, typer.Option("--backlash", help="dimensionless half backlash D")]
 TransientOpt = Annotated[int, typer.Option("--transient", help="transient mesh periods (per value of a sweep)")]
 SamplesOpt = Annotated[int, typer.Option("--samples", help="sampled mesh periods per value")]
-WorkersOpt = Annotated[int, typer.Option("--workers", help="local worker processes (1 to 64)")]
-SchedulerOpt = Annotated[Optional[str], typer.Option("--scheduler", help="address of a Dask scheduler, "
+WorkersOpt = Annotated[int | None, typer.Option("--workers", help="local worker processes (1 to 64; default 1)")]
+SchedulerOpt = Annotated[str | None, typer.Option("--scheduler", help="address of a Dask scheduler, "
                                                                          "e.g. tcp://host:8786 (instead of --workers)")]
 
 #: The longest message printed on one line; longer ones keep their head and tail.
@@ -71,6 +94,34 @@ def _say(message: str, label: str = "", style: str = "") -> None:
 def _fail(message: str) -> None:
     _say(message, "error:", "bold red")
     raise typer.Exit(2)
+
+
+class _Commands(TyperGroup):
+    """geardyn's command group: a usage error (an unknown option, a value that is not one
+    of the choices, a missing value) is one line on stderr and exit status 2, whether run
+    as the ``geardyn`` script or by a test runner."""
+
+    def main(self, args=None, prog_name=None, complete_var=None, standalone_mode=True, **extra):
+        try:
+            status = super().main(args, prog_name, complete_var, standalone_mode=False, **extra)
+        except typer.TyperException as exc:          # click's usage errors (typer's ClickException)
+            ctx = getattr(exc, "ctx", None)
+            hint = f" (see '{ctx.command_path} --help')" if ctx is not None else ""
+            _say(f"{exc.format_message()}{hint}", "error:", "bold red")
+            status = exc.exit_code
+        except typer.Abort:
+            status = 1
+        raise SystemExit(status if isinstance(status, int) else 0)
+
+
+app = typer.Typer(cls=_Commands, add_completion=False, pretty_exceptions_enable=False,
+                  help="Spur gear pair meshing parameters, tooth meshing impacts and nonlinear dynamics.")
+
+
+@app.callback(invoke_without_command=True)
+def _root(ctx: typer.Context) -> None:
+    if ctx.invoked_subcommand is None:             # no command: the help, as --help
+        out.print(ctx.get_help())
 
 
 #: The outputs claimed by the running command (released when it returns).
@@ -112,20 +163,12 @@ def _target(path: Path | None, kind: str, option: str = "out") -> Target | None:
     return None if path is None else Target(Path(path), kind, option)
 
 
-def _given(name: str) -> bool:
-    """Whether the user gave the option ``name`` (the Python parameter) on the command line."""
-    from typer._click.core import ParameterSource
-    from typer._click.globals import get_current_context
-
-    ctx = get_current_context(silent=True)
-    return ctx is not None and ctx.get_parameter_source(name) in (ParameterSource.COMMANDLINE,
-                                                                  ParameterSource.ENVIRONMENT)
-
-
-def _not_with(reason: str, *names: str) -> None:
-    """Refuse options that do not apply (rather than silently ignore them)."""
-    for name in names:
-        if _given(name):
+def _not_with(reason: str, **given) -> None:
+    """Refuse options that do not apply (rather than silently ignore them): each of
+    ``given`` (option name -> value) that was given, i.e. is neither None (not given) nor
+    False (a flag not set)."""
+    for name, value in given.items():
+        if value is not None and value is not False:
             raise InvalidParameter(name.replace("_", "-"), f"does not apply {reason}")
 
 
@@ -167,7 +210,7 @@ def _table(title: str, columns: list[str] | None, rows) -> Table:
 @app.command()
 @_user_errors
 def pair(config: ConfigOpt = None,
-         speed: Annotated[Optional[float], typer.Option(help="pinion speed (r/min) for the mesh timing")] = None,
+         speed: Annotated[float | None, typer.Option(help="pinion speed (r/min) for the mesh timing")] = None,
          as_json: JsonOpt = False, plot: PlotOpt = None, overwrite: OverwriteOpt = False) -> None:
     """Geometry and mesh timing of the gear pair (Table 1 by default)."""
     from geardyn.physics.meshing import MeshGeometry
@@ -212,7 +255,7 @@ def pair(config: ConfigOpt = None,
 def stiffness(config: ConfigOpt = None,
               coupling: Annotated[bool, typer.Option("--coupling/--no-coupling", help="adjacent-tooth foundation coupling")] = True,
               samples: Annotated[int, typer.Option(help="phases per mesh period")] = 400,
-              out_file: Annotated[Optional[Path], typer.Option("--out", help="write every component to this netCDF file")] = None,
+              out_file: Annotated[Path | None, typer.Option("--out", help="write every component to this netCDF file")] = None,
               as_json: JsonOpt = False, plot: PlotOpt = None, overwrite: OverwriteOpt = False) -> None:
     """Time-varying mesh stiffness and its components over one mesh period."""
     from geardyn.physics.mesh_stiffness import mesh_stiffness
@@ -301,19 +344,17 @@ def _velocities(values: list[str]) -> list[float]:
     return out
 
 
-LawOpt = Annotated[str, typer.Option("--law", help="hysteresis damping law: lankarani-nikravesh, hunt-crossley, flores, gonthier")]
-RestitutionOpt = Annotated[Optional[float], typer.Option("--restitution", help="coefficient of restitution in (0, 1] (default: the calibrated one)")]
+RestitutionOpt = Annotated[float | None, typer.Option("--restitution", help="coefficient of restitution in (0, 1] (default: the calibrated one)")]
 
 
-def _law_and_restitution(law: str, restitution: float | None):
+def _law_and_restitution(law: HysteresisLaw | None, restitution: float | None):
+    """The hysteresis law (default: Lankarani-Nikravesh), the restitution (default: the
+    Table 2 calibration for that law) and the calibration."""
     from geardyn.parameters.calibration import calibrate
     from geardyn.parameters.paper import table1_pair
-    from geardyn.physics.contact import HysteresisLaw, check_restitution
+    from geardyn.physics.contact import check_restitution
 
-    try:
-        hysteresis = HysteresisLaw(law)
-    except ValueError:
-        raise InvalidParameter("law", f"must be one of {', '.join(h.value for h in HysteresisLaw)}, got {law!r}") from None
+    hysteresis = law or HysteresisLaw.LANKARANI_NIKRAVESH
     with warnings.catch_warnings():          # the calibration's pair is always Table 1: no news for the user
         warnings.simplefilter("ignore", GeardynWarning)
         cal = calibrate(table1_pair(), hysteresis)
@@ -321,33 +362,36 @@ def _law_and_restitution(law: str, restitution: float | None):
     return hysteresis, e, cal
 
 
+MethodChoice = choices("MethodChoice", ("energy", "impulse"))
+ExponentChoice = choices("ExponentChoice", EXPONENTS)
+
+
 @app.command()
 @_user_errors
-def impact(method: Annotated[str, typer.Option(help="energy (paper 3.2) or impulse (the method it is compared with)")] = "energy",
+def impact(method: Annotated[MethodChoice, typer.Option(help="energy (paper 3.2) or impulse (the method it is compared with)")] = MethodChoice.ENERGY,
            velocity: Annotated[list[str], typer.Option(help="approach velocity (m/s); repeat or give a comma list")] = ["1"],
            config: ConfigOpt = None, restitution: RestitutionOpt = None,
-           law: LawOpt = "lankarani-nikravesh",
-           exponent: Annotated[str, typer.Option(help="contact exponent: line (10/9), point (3/2) or linear (1)")] = "line",
-           stiffness: Annotated[str, typer.Option(help="energy method contact coefficient: mesh (the paper's k(t)) or palmgren")] = "mesh",
+           law: LawOpt = None,
+           exponent: Annotated[ExponentChoice | None, typer.Option(help="contact exponent: line (10/9, the default), point (3/2) or linear (1)")] = None,
+           stiffness: Annotated[ContactStiffness | None, typer.Option(help="energy method contact coefficient: mesh (the paper's k(t), the default) or palmgren")] = None,
            integrate: Annotated[bool, typer.Option("--integrate", help="integrate the contact law instead of the closed form")] = False,
            as_json: JsonOpt = False, plot: PlotOpt = None, overwrite: OverwriteOpt = False) -> None:
     """Peak impact force and impact duration (Table 2)."""
-    from geardyn.physics.contact import EXPONENTS, ContactLaw, ContactStiffness, palmgren_coefficient
-    from geardyn.physics.impact import energy_impact, energy_impact_history, impulse_impact
+    from geardyn.physics.contact import ContactLaw, palmgren_coefficient
+    from geardyn.physics.impact import (
+        energy_impact,
+        energy_impact_history,
+        impulse_impact,
+    )
 
-    if method not in ("energy", "impulse"):
-        raise InvalidParameter("method", f"must be 'energy' or 'impulse', got {method!r}")
+    method = method.value
     if method == "impulse":           # the impulse method is elastic Hertz contact with its own coefficient
-        _not_with("to --method impulse (elastic Hertz contact, n = 3/2)",
-                  "restitution", "law", "exponent", "stiffness", "integrate")
+        _not_with("to --method impulse (elastic Hertz contact, n = 3/2)", restitution=restitution, law=law,
+                  exponent=exponent, stiffness=stiffness, integrate=integrate)
     plot_target = _target(plot, "plot", "plot")
     _claim(plot_target, overwrite=overwrite)
-    if exponent not in EXPONENTS:
-        raise InvalidParameter("exponent", f"must be one of {', '.join(EXPONENTS)}, got {exponent!r}")
-    try:
-        source = ContactStiffness(stiffness)
-    except ValueError:
-        raise InvalidParameter("stiffness", f"must be 'mesh' or 'palmgren', got {stiffness!r}") from None
+    exponent = (exponent or ExponentChoice.LINE).value
+    source = stiffness or ContactStiffness.MESH
     speeds = _velocities(velocity)
     gp = _config(config).gear_pair()
     hysteresis, e, cal = _law_and_restitution(law, restitution)
@@ -394,19 +438,20 @@ def impact(method: Annotated[str, typer.Option(help="energy (paper 3.2) or impul
 @_user_errors
 def switching(speed: Annotated[float, typer.Option(help="pinion speed (r/min)")] = 1000.0,
               power: Annotated[float, typer.Option(help="transmitted power (W)")] = PAPER_POWER_W,
-              config: ConfigOpt = None, restitution: RestitutionOpt = None, law: LawOpt = "lankarani-nikravesh",
-              reading: Annotated[str, typer.Option(help="peak force: coupled (dynamic + impact force) or pulse (impact alone)")] = "coupled",
-              stiffness: Annotated[str, typer.Option(help="contact coefficient: mesh (the paper's k(t)) or palmgren")] = "mesh",
+              config: ConfigOpt = None, restitution: RestitutionOpt = None, law: LawOpt = None,
+              reading: Annotated[SwitchingReading, typer.Option(help="peak force: coupled (dynamic + impact force) or pulse (impact alone)")] = SwitchingReading.COUPLED,
+              stiffness: Annotated[ContactStiffness, typer.Option(help="contact coefficient: mesh (the paper's k(t)) or palmgren")] = ContactStiffness.MESH,
               as_json: JsonOpt = False, plot: PlotOpt = None, overwrite: OverwriteOpt = False) -> None:
     """The seven stages of a meshing cycle and the four switching impact forces (Tables 3-5)."""
-    from geardyn.physics.contact import ContactStiffness
     from geardyn.physics.operating import OperatingPoint
-    from geardyn.physics.switching import SwitchingReading, cycle_force, switching_impacts, switching_instants
+    from geardyn.physics.switching import (
+        cycle_force,
+        switching_impacts,
+        switching_instants,
+    )
 
     plot_target = _target(plot, "plot", "plot")
     _claim(plot_target, overwrite=overwrite)
-    _flag("reading", reading, SwitchingReading)
-    _flag("stiffness", stiffness, ContactStiffness)
     cfg = _config(config)
     gp = cfg.gear_pair()
     op = OperatingPoint(speed, power)
@@ -415,7 +460,7 @@ def switching(speed: Annotated[float, typer.Option(help="pinion speed (r/min)")]
                               lubrication=cfg.lubrication_model())
     pct = cycle.stage_percentages
     payload = {
-        "speed_rpm": speed, "power_W": power, "restitution": e, "law": hysteresis.value, "reading": reading,
+        "speed_rpm": speed, "power_W": power, "restitution": e, "law": hysteresis.value, "reading": reading.value,
         "stages": [{"name": k, "duration_us": v * 1e6, "percent": pct[k]} for k, v in cycle.stage_durations.items()],
         "peak_force_N": {k: i.peak_force for k, i in cycle.impacts.items()},
         "impact_force_N": {k: i.impact.peak_force for k, i in cycle.impacts.items()},
@@ -457,13 +502,13 @@ class _Bar:
         return self._progress.__exit__(*exc)
 
 
-def _executor(workers: int, scheduler: str | None):
-    """The executor of a sweep: ``workers`` local processes, or a Dask cluster's."""
+def _executor(workers: int | None, scheduler: str | None):
+    """The executor of a sweep: ``workers`` local processes (default 1), or a Dask cluster's."""
     from geardyn.analysis.sweep import MAX_WORKERS
 
     if scheduler is None:
-        return check_count("workers", workers, 1, MAX_WORKERS)
-    _not_with("with --scheduler (the cluster's workers do the work)", "workers")
+        return check_count("workers", 1 if workers is None else workers, 1, MAX_WORKERS)
+    _not_with("with --scheduler (the cluster's workers do the work)", workers=workers)
     if not scheduler.strip() or any(c.isspace() for c in scheduler):
         raise InvalidParameter("scheduler", f"must be a scheduler address such as tcp://host:8786, got {scheduler!r}")
     try:
@@ -478,108 +523,99 @@ def _executor(workers: int, scheduler: str | None):
 
 
 def _dimensionless(load: float, omega: float, damping: float, error: float, backlash: float,
-                   restitution: float | None):
-    """The dimensionless parameters of a command, with the calibrated restitution by default."""
+                   restitution: float | None, law: HysteresisLaw | None):
+    """The dimensionless parameters of a command, with the restitution calibrated for the
+    hysteresis law by default."""
     from geardyn.parameters.dimensionless import DimensionlessParameters
 
-    _, e, _ = _law_and_restitution("lankarani-nikravesh", restitution)
+    _, e, _ = _law_and_restitution(law, restitution)
     return DimensionlessParameters(load=load, omega=omega, damping=damping, error=error, backlash=backlash,
                                    restitution=e)
 
 
-def _flag_in(name: str, value: str, allowed) -> str:
-    if value not in allowed:
-        raise InvalidParameter(name, f"must be one of {', '.join(allowed)}, got {value!r}")
-    return value
+def _integration(rtol: float):
+    """The integrator settings of ``--rtol`` (atol = rtol / 100)."""
+    from geardyn.dynamics.simulate import Integration
+
+    return Integration(rtol=rtol, atol=rtol * 1e-2)
 
 
-def _flag(name: str, value: str, kind) -> str:
-    return _flag_in(name, value, [k.value for k in kind])
+def _choice(value) -> str | None:
+    return None if value is None else value.value
 
 
 @app.command()
 @_user_errors
-def simulate(model: Annotated[str, typer.Option(help="impact (with tooth meshing impacts) or impact-free")] = "impact",
+def simulate(model: Annotated[ModelChoice, typer.Option(help="impact (with tooth meshing impacts) or impact-free")] = ModelChoice.IMPACT,
              load: LoadOpt = 0.5,
              omega: OmegaOpt = 1.2,
              damping: DampingOpt = 0.05,
              error: ErrorOpt = 0.12,
              backlash: BacklashOpt = 1.0,
              restitution: RestitutionOpt = None,
-             stiffness: Annotated[str, typer.Option(help="tvms (the pair's potential-energy stiffness), square or harmonic")] = "tvms",
-             stiffness_ratio: Annotated[float, typer.Option(help="double/single (square) or max/min (harmonic) stiffness ratio")] = 1.7,
-             x0: Annotated[tuple[float, float], typer.Option(help="initial displacement and velocity")] = (0.0, 0.0),
+             stiffness: StiffnessOpt = None,
+             stiffness_ratio: StiffnessRatioOpt = None,
+             friction: FrictionOpt = None,
+             switching: SwitchingOpt = None,
+             pulse_time: PulseTimeOpt = None,
+             boundary_law: BoundaryLawOpt = None,
+             boundary_restitution: BoundaryRestitutionOpt = None,
+             damping_rule: DampingRuleOpt = None,
+             damping_in_backlash: DampingInBacklashOpt = None,
+             law: LawOpt = None,
+             start_state: StartStateOpt = None,
+             x0: X0Opt = None,
              periods: Annotated[int, typer.Option(help="sampled mesh periods after the transient")] = 100,
              transient: TransientOpt = 300,
-             friction: Annotated[bool, typer.Option("--friction/--no-friction", help="friction factors of the impact model")] = True,
-             boundary_law: Annotated[str, typer.Option(help="boundary impact law: force, paper, rebound or absorb")] = "force",
-             rtol: Annotated[float, typer.Option(help="relative tolerance of the integrator")] = 1e-10,
+             lyapunov: Annotated[bool, typer.Option("--lyapunov", help="also the top Lyapunov exponent over the sampled periods")] = False,
+             rtol: RtolOpt = 1e-10,
              config: ConfigOpt = None,
-             out_file: Annotated[Optional[Path], typer.Option("--out", help="write the trajectory to this netCDF file")] = None,
-             plot: Annotated[Optional[str], typer.Option("--plot", help="PREFIX: writes PREFIX_phase.png, _poincare, _force, _time")] = None,
+             out_file: Annotated[Path | None, typer.Option("--out", help="write the trajectory to this netCDF file")] = None,
+             plot: Annotated[str | None, typer.Option("--plot", help="PREFIX: writes PREFIX_phase.png, _poincare, _force, _time")] = None,
              as_json: JsonOpt = False, overwrite: OverwriteOpt = False) -> None:
     """One trajectory: phase portrait, Poincare map, force-time diagram, period, boundary impacts."""
-    from geardyn.dynamics.models import ImpactFreeModel, ImpactModel, MeshExcitation, StiffnessModel
-    from geardyn.dynamics.simulate import Integration
-    from geardyn.dynamics.simulate import simulate as run
-    from geardyn.dynamics.steady_state import boundary_impacts, detect_period, motion_type, steady_state_cycles
+    from geardyn.dynamics.codes import StartState
+    from geardyn.dynamics.models import start_point
+    from geardyn.io.runs import trajectory_run
 
-    if model not in ("impact", "impact-free"):
-        raise InvalidParameter("model", f"must be 'impact' or 'impact-free', got {model!r}")
-    _flag("stiffness", stiffness, StiffnessModel)
-    from geardyn.dynamics.codes import BoundaryLaw
-
-    BoundaryLaw.parse(boundary_law, "boundary_law")
+    options, origin = ModelOptions.of(locals()), initial_state(x0, start_state)
     if plot is not None and (plot.endswith(("/", "\\")) or Path(plot).name in ("", ".", "..")):
         raise InvalidParameter("plot", f"must be a file name prefix such as case2, got {plot!r}")
     plot_targets = {} if plot is None else {k: Target(Path(f"{plot}_{k}.png"), "plot", "plot")
                                             for k in ("phase", "poincare", "force", "time")}
     out_target = _target(out_file, "trajectory")
     _claim(out_target, *plot_targets.values(), overwrite=overwrite)
-    gp = _config(config).gear_pair()
-    params = _dimensionless(load, omega, damping, error, backlash, restitution)
-    excitation = MeshExcitation(pair=gp, stiffness=stiffness, stiffness_ratio=stiffness_ratio, friction=friction)
-    m = ImpactModel(excitation, boundary_law=boundary_law) if model == "impact" else ImpactFreeModel(excitation)
-    tr = run(m, params, periods=periods, transient=transient, x0=x0, integration=Integration(rtol=rtol, atol=rtol * 1e-2))
-    period = detect_period(tr.poincare[transient:])
-    steady = steady_state_cycles(tr.poincare, period)
-    whole, after = boundary_impacts(tr), boundary_impacts(tr, transient * params.period)
-    payload = {
-        "status": tr.status.name.lower(), "model": model, "parameters": {k: getattr(params, k) for k in
-                                                                         ("load", "omega", "damping", "error", "backlash", "restitution")},
-        "period": period, "motion": motion_type(tr, period), "steady_state_cycles": steady,
-        "pinion_rotations_to_steady_state": None if steady is None else steady / gp.pinion.teeth,
-        "poincare": tr.sampled_poincare.tolist(),
-        "boundary_impacts": {"total": whole.count, "sampled_periods": after.count,
-                             "longest_consecutive": whole.longest_run, "chatter_sticks": whole.sticks},
-        "counts": tr.counts,
-    }
+    (m,) = build_models(model.value, options, _config(config).gear_pair()).values()
+    params = _dimensionless(load, omega, damping, error, backlash, restitution, law)
+    start = start_point(m, params, origin) if isinstance(origin, StartState) else origin
+    tr, summary = trajectory_run(m, params, periods=periods, transient=transient, x0=start,
+                                 integration=_integration(rtol), lyapunov=lyapunov, out=out_target)
+    payload = summary.record()
     if out_target is not None:
-        from geardyn.io.datasets import trajectory_dataset, write_dataset
-
-        write_dataset(trajectory_dataset(tr, stiffness=stiffness, friction=friction, boundary_law=boundary_law),
-                      out_target)
         payload["out"] = str(out_file)
     if plot_targets:
         from geardyn.plotting import dynamics as figs
 
-        factories = {"phase": lambda: figs.phase_figure({f"{model} model": tr}), "poincare": lambda: figs.poincare_figure(tr),
+        factories = {"phase": lambda: figs.phase_figure({f"{m.name} model": tr}), "poincare": lambda: figs.poincare_figure(tr),
                      "force": lambda: figs.force_time_figure(tr), "time": lambda: figs.time_history_figure(tr)}
         _plots([(plot_targets[k], factories[k]) for k in plot_targets])
         payload["plots"] = [str(t.path) for t in plot_targets.values()]
-    rows = [("status", payload["status"]), ("motion", payload["motion"]),
-            ("steady state after", "-" if steady is None else f"{steady} cycles ({steady / gp.pinion.teeth:.2f} pinion rotations)"),
+    steady, whole = summary.steady_state_cycles, summary.impacts
+    rows = [("status", payload["status"]), ("motion", summary.motion),
+            ("steady state after", "-" if steady is None else f"{steady} cycles ({summary.pinion_rotations:.2f} pinion rotations)"),
             ("boundary impacts (surface / back)", f"{whole.count['surface']} / {whole.count['back']}"),
             ("longest run of consecutive impacts", f"{whole.longest_run['surface']} / {whole.longest_run['back']}"),
-            ("last Poincare point", f"x = {tr.poincare[-1, 0]:.6f}, v = {tr.poincare[-1, 1]:.6f}"),
+            ("last Poincare point", "x = {:.6f}, v = {:.6f}".format(*summary.last_state)),
             ("integrator steps", str(tr.counts["steps"]))]
-    _emit(payload, as_json, _table(f"{model} model", None, rows))
+    if summary.tle is not None:
+        rows.append(("top Lyapunov exponent", f"{summary.tle:.5f} per unit tau"))
+    _emit(payload, as_json, _table(f"{m.name} model", None, rows))
 
 
 @app.command()
 @_user_errors
-def bifurcation(model: Annotated[str, typer.Option(help="impact, impact-free or both")] = "both",
-                vary: Annotated[str, typer.Option(help="omega, load, damping, error (or backlash, restitution)")] = "omega",
+def bifurcation(model: Annotated[ModelsChoice, typer.Option(help="impact, impact-free or both (the options of the impact model alone then shape its impact model)")] = ModelsChoice.BOTH,
+                vary: Annotated[VaryChoice, typer.Option(help="the swept parameter")] = VaryChoice.OMEGA,
                 start: Annotated[float, typer.Option(help="first value")] = 0.5,
                 stop: Annotated[float, typer.Option(help="last value")] = 2.5,
                 num: Annotated[int, typer.Option(help="number of values")] = 100,
@@ -589,66 +625,59 @@ def bifurcation(model: Annotated[str, typer.Option(help="impact, impact-free or 
                 error: ErrorOpt = 0.2,
                 backlash: BacklashOpt = 1.0,
                 restitution: RestitutionOpt = None,
+                stiffness: StiffnessOpt = None,
+                stiffness_ratio: StiffnessRatioOpt = None,
+                friction: FrictionOpt = None,
+                switching: SwitchingOpt = None,
+                pulse_time: PulseTimeOpt = None,
+                boundary_law: BoundaryLawOpt = None,
+                boundary_restitution: BoundaryRestitutionOpt = None,
+                damping_rule: DampingRuleOpt = None,
+                damping_in_backlash: DampingInBacklashOpt = None,
+                law: LawOpt = None,
+                start_state: StartStateOpt = None,
+                x0: X0Opt = None,
                 transient: TransientOpt = 300,
                 samples: SamplesOpt = 100,
                 lyapunov: Annotated[bool, typer.Option("--lyapunov", help="also the top Lyapunov exponent")] = False,
-                continuation: Annotated[Optional[str], typer.Option(help="up, down or both (seed each value with the previous attractor)")] = None,
-                workers: WorkersOpt = 1,
+                continuation: Annotated[ContinuationChoice | None, typer.Option(help="seed each value with the previous attractor, going up, down or both")] = None,
+                rtol: RtolOpt = 1e-9,
+                workers: WorkersOpt = None,
                 scheduler: SchedulerOpt = None,
-                out_file: Annotated[Optional[Path], typer.Option("--out", help="FILE.nc or FILE.zarr for the diagram data; an interrupted run resumes")] = None,
+                config: ConfigOpt = None,
+                out_file: Annotated[Path | None, typer.Option("--out", help="FILE.nc or FILE.zarr for the diagram data; an interrupted run resumes")] = None,
                 plot: PlotOpt = None, as_json: JsonOpt = False, overwrite: OverwriteOpt = False) -> None:
     """Bifurcation and top Lyapunov exponent diagrams over one parameter."""
-    from geardyn.analysis.classify import classify
-    from geardyn.analysis.sweep import SWEEPABLE, axis, sweep, transitions
-    from geardyn.dynamics.models import ImpactFreeModel, ImpactModel
+    from geardyn.analysis.sweep import axis
+    from geardyn.io.runs import bifurcation_run
 
-    _flag_in("vary", vary, SWEEPABLE)
-    if model not in ("impact", "impact-free", "both"):
-        raise InvalidParameter("model", f"must be impact, impact-free or both, got {model!r}")
+    options, origin = ModelOptions.of(locals()), initial_state(x0, start_state)
     values = axis(start, stop, num)
-    base = _dimensionless(load, omega, damping, error, backlash, restitution)
+    base = _dimensionless(load, omega, damping, error, backlash, restitution, law)
     out_target, plot_target = _target(out_file, "sweep"), _target(plot, "plot", "plot")
     _claim(out_target, plot_target, overwrite=overwrite)
     executor = _executor(workers, scheduler)
-    models = {"impact": ImpactModel(), "impact-free": ImpactFreeModel()}
-    chosen = list(models) if model == "both" else [model]
-    directions = 2 if continuation == "both" else 1
-    # finished chunks go to FILE.chunks as they come, so that the same command resumes after an interruption
-    with _Bar(num * directions * len(chosen), f"bifurcation over {vary}", as_json) as advance:
-        results = {name: sweep(models[name], base, vary, values, transient=transient, samples=samples,
-                               lyapunov=lyapunov, continuation=continuation, executor=executor, progress=advance,
-                               store=None if out_target is None else out_target.chunks / name)
-                   for name in chosen}
-    payload = {"vary": vary, "values": values.tolist(), "models": {}}
-    for name, runs in results.items():
-        payload["models"][name] = [{
-            "direction": r.direction, "values": r.values.tolist(),
-            "period": [None if p < 0 else int(p) for p in r.period],
-            "tle": [None if not math.isfinite(t) else float(t) for t in r.tle],
-            "motion": [classify(int(p), float(t)) for p, t in zip(r.period, r.tle)],
-            "state_fractions": r.state_fractions.tolist(),
-            "status": r.status.tolist(), "transitions": transitions(r)} for r in runs]
-    first = payload["models"][chosen[0]][0]
-    payload.update(period=first["period"], tle=first["tle"], motion=first["motion"], transitions=first["transitions"])
+    models = build_models(model.value, options, _config(config).gear_pair())
+    directions = 2 if continuation is ContinuationChoice.BOTH else 1
+    with _Bar(num * directions * len(models), f"bifurcation over {vary.value}", as_json) as advance:
+        results = bifurcation_run(models, base, vary.value, values, out=out_target, transient=transient,
+                                  samples=samples, lyapunov=lyapunov, continuation=_choice(continuation),
+                                  executor=executor, progress=advance, x0=origin, integration=_integration(rtol))
+    payload = {"vary": vary.value, "values": values.tolist(),
+               "models": {name: [r.record() for r in runs] for name, runs in results.items()}}
+    name = next(iter(models))
+    first = payload["models"][name][0]
+    payload.update({key: first[key] for key in ("period", "tle", "motion", "transitions")})
     if out_target is not None:
-        import xarray as xr
-
-        from geardyn.io.datasets import sweep_dataset, write_dataset
-        from geardyn.io.outputs import remove_chunks
-
-        ds = xr.concat([sweep_dataset(runs, name, base, transient=transient, samples=samples)
-                        .expand_dims(model=[name]) for name, runs in results.items()], dim="model")
-        write_dataset(ds, out_target)
-        remove_chunks(out_target)
         payload["out"] = str(out_file)
 
     def figure():
         from geardyn.plotting.sweeps import bifurcation_figure
 
-        return bifurcation_figure(results, vary)
+        return bifurcation_figure(results, vary.value)
 
     _plot(figure, plot_target)
-    table = _table(f"bifurcation over {vary}: transitions ({chosen[0]} model)", ["value", "kind", "from", "to"],
+    table = _table(f"bifurcation over {vary.value}: transitions ({name} model)", ["value", "kind", "from", "to"],
                    [(f"{t['value']:.4g}", t["kind"], t["from"], t["to"]) for t in first["transitions"]])
     _emit(payload, as_json, table)
 
@@ -665,7 +694,7 @@ def _pair_option(name: str, text: str, cast):
 
 @app.command("map")
 @_user_errors
-def parameter_map(model: Annotated[str, typer.Option(help="impact or impact-free")] = "impact",
+def parameter_map(model: Annotated[ModelChoice, typer.Option(help="impact or impact-free")] = ModelChoice.IMPACT,
                   vary: Annotated[str, typer.Option(help="two parameters, e.g. omega,load")] = "omega,load",
                   start: Annotated[str, typer.Option(help="first values, e.g. 0.5,0.05")] = "0.5,0.05",
                   stop: Annotated[str, typer.Option(help="last values, e.g. 2.5,0.3")] = "2.5,0.3",
@@ -676,60 +705,61 @@ def parameter_map(model: Annotated[str, typer.Option(help="impact or impact-free
                   error: ErrorOpt = 0.2,
                   backlash: BacklashOpt = 1.0,
                   restitution: RestitutionOpt = None,
+                  stiffness: StiffnessOpt = None,
+                  stiffness_ratio: StiffnessRatioOpt = None,
+                  friction: FrictionOpt = None,
+                  switching: SwitchingOpt = None,
+                  pulse_time: PulseTimeOpt = None,
+                  boundary_law: BoundaryLawOpt = None,
+                  boundary_restitution: BoundaryRestitutionOpt = None,
+                  damping_rule: DampingRuleOpt = None,
+                  damping_in_backlash: DampingInBacklashOpt = None,
+                  law: LawOpt = None,
+                  start_state: StartStateOpt = None,
+                  x0: X0Opt = None,
                   transient: TransientOpt = 300,
                   samples: SamplesOpt = 100,
-                  workers: WorkersOpt = 1,
+                  rtol: RtolOpt = 1e-9,
+                  workers: WorkersOpt = None,
                   scheduler: SchedulerOpt = None,
-                  out_file: Annotated[Optional[Path], typer.Option("--out", help="FILE.nc or FILE.zarr for the map")] = None,
+                  config: ConfigOpt = None,
+                  out_file: Annotated[Path | None, typer.Option("--out", help="FILE.nc or FILE.zarr for the map")] = None,
                   plot: PlotOpt = None, as_json: JsonOpt = False, overwrite: OverwriteOpt = False) -> None:
     """2-D map of period and top Lyapunov exponent over two parameters."""
-    from geardyn.analysis.sweep import SWEEPABLE, axis
-    from geardyn.analysis.sweep import parameter_map as run
-    from geardyn.dynamics.models import ImpactFreeModel, ImpactModel
+    from geardyn.analysis.classify import chaotic
+    from geardyn.analysis.sweep import axis
+    from geardyn.io.runs import map_run
 
-    if model not in ("impact", "impact-free"):
-        raise InvalidParameter("model", f"must be impact or impact-free, got {model!r}")
+    options, origin = ModelOptions.of(locals()), initial_state(x0, start_state)
     names = _pair_option("vary", vary, str)
-    for name in names:
-        _flag_in("vary", name, SWEEPABLE)
     starts, stops = _pair_option("start", start, float), _pair_option("stop", stop, float)
     counts = _pair_option("num", num, int)
     axes = [(n, axis(a, b, c)) for n, a, b, c in zip(names, starts, stops, counts)]
-    base = _dimensionless(load, omega, damping, error, backlash, restitution)
+    base = _dimensionless(load, omega, damping, error, backlash, restitution, law)
     out_target, plot_target = _target(out_file, "map"), _target(plot, "plot", "plot")
     _claim(out_target, plot_target, overwrite=overwrite)
     executor = _executor(workers, scheduler)
-    m = ImpactModel() if model == "impact" else ImpactFreeModel()
+    (m,) = build_models(model.value, options, _config(config).gear_pair()).values()
     with _Bar(counts[0] * counts[1], f"map over {', '.join(names)}", as_json) as advance:
-        result = run(m, base, axes[0], axes[1], transient=transient, samples=samples, executor=executor,
-                     progress=advance)
-    payload = {"vary": list(names), "values": [a[1].tolist() for a in axes],
-               "period": [[None if p < 0 else int(p) for p in row] for row in result.period],
-               "tle": result.tle.tolist(), "impacts_per_period": result.impacts_per_period.tolist(),
-               "state_fractions": result.state_fractions.tolist(),
-               "status": result.status.tolist()}
+        result = map_run(m, base, axes[0], axes[1], out=out_target, transient=transient, samples=samples,
+                         executor=executor, progress=advance, x0=origin, integration=_integration(rtol))
+    payload = result.record()
     if out_target is not None:
-        from geardyn.io.datasets import map_dataset, write_dataset
-
-        write_dataset(map_dataset(result, model, base, transient=transient, samples=samples), out_target)
         payload["out"] = str(out_file)
 
     def figure():
         from geardyn.plotting.sweeps import map_figure
 
-        return map_figure(result, model)
+        return map_figure(result, m.name)
 
     _plot(figure, plot_target)
-    periodic = int(np.sum(result.period > 0))
-    from geardyn.analysis.classify import chaotic as is_chaotic
-
-    chaotic = int(np.sum(is_chaotic(result.period, result.tle)))
     exponents = result.tle[np.isfinite(result.tle)]
-    rows = [("grid", f"{counts[0]} x {counts[1]} ({names[0]} x {names[1]})"), ("periodic points", str(periodic)),
-            ("chaotic points (no period, TLE > 0)", str(chaotic)),
+    rows = [("grid", f"{counts[0]} x {counts[1]} ({names[0]} x {names[1]})"),
+            ("periodic points", str(int(np.sum(result.period > 0)))),
+            ("chaotic points (no period, TLE > 0)", str(int(np.sum(chaotic(result.period, result.tle))))),
             ("largest TLE", f"{exponents.max():.4f} per unit tau" if exponents.size else "-"),
             ("failed points (status not ok)", str(int(np.sum(result.status != 0))))]
-    _emit(payload, as_json, _table(f"map, {model} model", None, rows))
+    _emit(payload, as_json, _table(f"map, {m.name} model", None, rows))
 
 
 @app.command()
@@ -773,25 +803,11 @@ def _show_warning(message, category, filename, lineno, file=None, line=None):
 
 
 def main() -> None:
-    """Entry point of the ``geardyn`` script: usage errors become one line and status 2."""
-    # typer vendors click; its exception classes live in typer._click (typer >= 0.29).
-    from typer._click.exceptions import ClickException, NoArgsIsHelpError
-
+    """Entry point of the ``geardyn`` script: every error of the user's is one line and
+    status 2 (:class:`_Commands`), every warning one line."""
     warnings.showwarning = _show_warning
     # zarr reads chunks in tasks of its own event loop; after a damaged chunk ends a read, the
     # sibling tasks still pending are reported by asyncio's logger at exit, as tracebacks
     # beside geardyn's one-line message about the damaged store
     logging.getLogger("asyncio").setLevel(logging.CRITICAL + 1)
-    try:
-        status = app(standalone_mode=False)
-    except NoArgsIsHelpError as exc:
-        out.print(exc.ctx.get_help() if exc.ctx else "see geardyn --help")
-        raise SystemExit(0) from None
-    except ClickException as exc:
-        ctx = getattr(exc, "ctx", None)
-        hint = f" (see '{ctx.command_path} --help')" if ctx is not None else ""
-        _say(f"{exc.format_message()}{hint}", "error:", "bold red")
-        raise SystemExit(exc.exit_code) from None
-    except (typer.Exit, typer.Abort) as exc:
-        raise SystemExit(getattr(exc, "exit_code", 1)) from None
-    raise SystemExit(status if isinstance(status, int) else 0)
+    app()

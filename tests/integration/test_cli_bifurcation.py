@@ -15,6 +15,7 @@ import pytest
 import xarray as xr
 from typer.testing import CliRunner
 
+from geardyn.dynamics.steady_state import MAX_PERIOD
 from tests.integration.test_cli import PNG_MAGIC, assert_user_error, ok_json, run
 
 pytestmark = pytest.mark.filterwarnings("ignore::geardyn.physics.errors.GeardynWarning")
@@ -42,7 +43,7 @@ def test_bifurcation_json_keys(payload):
     assert payload["vary"] == "omega"
     assert payload["values"] == pytest.approx(VALUES, abs=1e-12)
     assert len(payload["period"]) == 6
-    assert all(p is None or (isinstance(p, int) and not isinstance(p, bool) and 1 <= p <= 64)
+    assert all(p is None or (isinstance(p, int) and not isinstance(p, bool) and 1 <= p <= MAX_PERIOD)
                for p in payload["period"])
     assert len(payload["tle"]) == 6
     assert all(isinstance(t, float) for t in payload["tle"])          # --lyapunov: computed everywhere

@@ -79,7 +79,7 @@ def test_simulate_writes_netcdf_and_plots(runner, tmp_path):
     (("--stiffness-ratio", "0.5"), "stiffness_ratio"),
     (("--periods", "0"), "periods"),
     (("--x0", "inf", "0"), "x0"),
-    (("--boundary-rule", "odd"), "boundary_rule"),
+    (("--boundary-law", "odd"), "--boundary-law"),
 ])
 def test_simulate_bad_input(runner, args, mention):
     assert_user_error(run(runner, "simulate", *args, "--json"), mention)

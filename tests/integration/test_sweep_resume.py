@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 import zarr
 
+from geardyn.analysis.store import chunk_folder
 from geardyn.analysis.sweep import sweep
 from geardyn.dynamics.models import ImpactModel
 from geardyn.parameters.dimensionless import DimensionlessParameters
@@ -49,10 +50,11 @@ def _done(path) -> int:
 
 
 def test_killed_sweep_resumes_to_the_same_result(tmp_path):
-    store = tmp_path / "sweep.chunks"
+    result = tmp_path / "sweep.nc"                         # the sweep's chunks go beside its result
+    store = chunk_folder(result) / "impact"
     script = tmp_path / "run.py"
     script.write_text(SCRIPT, encoding="utf-8")
-    proc = subprocess.Popen([sys.executable, str(script), str(store), "slow"])
+    proc = subprocess.Popen([sys.executable, str(script), str(result), "slow"])
     deadline = time.monotonic() + 120
     while _done(store) < 3 and time.monotonic() < deadline and proc.poll() is None:
         time.sleep(0.05)
@@ -60,16 +62,16 @@ def test_killed_sweep_resumes_to_the_same_result(tmp_path):
     proc.wait()
     done_at_kill = _done(store)
     assert 3 <= done_at_kill < 12, done_at_kill          # killed mid-way, some chunks on disk
-    subprocess.run([sys.executable, str(script), str(store), "fast"], check=True)
+    subprocess.run([sys.executable, str(script), str(result), "fast"], check=True)
     assert _done(store) == 12
-    resumed = sweep(ImpactModel(), BASE, "omega", VALUES, store=store, **SETTINGS)[0]   # all read back
+    resumed = sweep(ImpactModel(), BASE, "omega", VALUES, store=result, **SETTINGS)[0]   # all read back
     fresh = sweep(ImpactModel(), BASE, "omega", VALUES, **SETTINGS)[0]
     for name in ("poincare", "period", "tle", "status", "impacts_per_period"):
         np.testing.assert_array_equal(getattr(resumed, name), getattr(fresh, name), err_msg=name)
 
 
 def test_a_store_of_another_sweep_is_refused(tmp_path):
-    store = tmp_path / "s.chunks"
+    store = tmp_path / "s.nc"
     sweep(ImpactModel(), BASE, "omega", VALUES[:4], transient=10, samples=5, chunk_size=2, store=store)
     with pytest.raises(InvalidParameter) as info:
         sweep(ImpactModel(), BASE, "omega", VALUES[:4] + 0.01, transient=10, samples=5, chunk_size=2, store=store)

@@ -26,7 +26,8 @@ NUMBERS = ["nan", "inf", "-inf", "1e308", "-1e308", "1e-320", "1e-300", "0", "-0
 PATHS = ["out.nc", "out.zarr", "plot.png", "x.jpg", "", ".", "dir/", "a\nb.nc", "missing/dir/x.nc", "file.txt/x.nc",
          "/proc/geardyn-fuzz.nc", "fifo", "folder", "user.nc", "config.toml", "folder.zarr", "[/]x.png"]
 TEXT = MARKUP + ["energy", "impulse", "impact", "impact-free", "both", "omega", "load", "omega,load", "x" * 5000,
-                 "up", "down", "a\nb", "lankarani-nikravesh", "palmgren", "point"]
+                 "up", "down", "a\nb", "lankarani-nikravesh", "palmgren", "point", "rebound", "per-pair", "model",
+                 "contact", "square"]
 VALUES = st.sampled_from(NUMBERS + PATHS + TEXT)
 
 #: Each command, small settings that keep a valid run short, and the options fuzzed.
@@ -39,15 +40,18 @@ COMMANDS = {
     "switching": ([], ["--speed", "--power", "--restitution", "--law", "--reading", "--stiffness", "--config"]),
     "simulate": (["--transient", "2", "--periods", "2"],
                  ["--model", "--load", "--omega", "--damping", "--error", "--backlash", "--restitution", "--stiffness",
-                  "--stiffness-ratio", "--x0", "--periods", "--transient", "--rtol", "--boundary-rule", "--out",
-                  "--plot", "--config", "--overwrite"]),
+                  "--stiffness-ratio", "--x0", "--periods", "--transient", "--rtol", "--boundary-law", "--out",
+                  "--plot", "--config", "--overwrite", "--start-state", "--no-switching", "--damping-rule"]),
     "bifurcation": (["--num", "2", "--transient", "2", "--samples", "2", "--model", "impact"],
                     ["--vary", "--start", "--stop", "--num", "--load", "--omega", "--lyapunov", "--continuation",
-                     "--scheduler", "--workers", "--out", "--plot", "--samples", "--transient", "--overwrite"]),
+                     "--scheduler", "--workers", "--out", "--plot", "--samples", "--transient", "--overwrite",
+                     "--model", "--boundary-law", "--pulse-time", "--boundary-restitution", "--x0", "--start-state",
+                     "--config", "--law"]),
     "map": (["--num", "2,2", "--transient", "2", "--samples", "2"],
-            ["--vary", "--start", "--stop", "--num", "--model", "--out", "--plot", "--workers", "--scheduler"]),
+            ["--vary", "--start", "--stop", "--num", "--model", "--out", "--plot", "--workers", "--scheduler",
+             "--damping-rule", "--no-friction", "--stiffness", "--rtol", "--x0", "--config"]),
 }
-FLAGS = {"--json", "--overwrite", "--coupling", "--integrate", "--lyapunov"}
+FLAGS = {"--json", "--overwrite", "--coupling", "--integrate", "--lyapunov", "--no-switching", "--no-friction"}
 #: Values that would make a valid run long or reach for the network: never fuzzed here.
 SLOW = {("--workers", "2"), ("--scheduler", "2"), ("--num", "1e6"), ("--samples", "1e6"), ("--periods", "1e6")}
 

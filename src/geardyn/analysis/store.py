@@ -13,11 +13,13 @@ from __future__ import annotations
 
 import hashlib
 import json
+import shutil
 from pathlib import Path
 
 import numpy as np
 import zarr
 
+from geardyn.analysis.summary import ROW_FIELDS, SweepRow
 from geardyn.physics.errors import InvalidParameter
 
 
@@ -27,7 +29,27 @@ def fingerprint(description: dict) -> str:
 
 
 #: The arrays of a row, in the order of the sweep's result rows.
-FIELDS = ("poincare", "period", "tle", "status", "impacts_per_period", "double_zone_share", "state_fractions")
+FIELDS = ROW_FIELDS
+
+
+def chunk_folder(result: str | Path) -> Path:
+    """Where a sweep whose result goes to ``result`` keeps its finished chunks while it
+    runs: ``NAME.chunks`` beside it, one store per model inside (named by the model)."""
+    result = Path(result)
+    return result.with_name(result.name + ".chunks")
+
+
+def is_chunk_folder(path: str | Path) -> bool:
+    """A folder of sweep stores (one per model) that an interrupted geardyn sweep left."""
+    path = Path(path)
+    return path.is_dir() and not path.is_symlink() and all(is_chunk_store(p) for p in path.iterdir())
+
+
+def remove_chunk_folder(result: str | Path) -> None:
+    """Remove the finished chunks of the sweep whose result is now written to ``result``
+    (only a folder that geardyn's stores fill: nothing else is ever touched)."""
+    if is_chunk_folder(chunk_folder(result)):
+        shutil.rmtree(chunk_folder(result))
 
 
 def is_chunk_store(path: str | Path) -> bool:
@@ -85,7 +107,7 @@ class ChunkStore:
     def finished(self, task: int) -> bool:
         return bool(self._read(lambda: self.group["done"][task]))
 
-    def load(self, start: int, count: int) -> list[tuple]:
+    def load(self, start: int, count: int) -> list[SweepRow]:
         g = self.group
         sl = slice(start, start + count)
 
@@ -96,11 +118,11 @@ class ChunkStore:
             return [rows] + [g[name][sl] for name in FIELDS[1:]]
 
         arrays = self._read(read)
-        return [tuple(a[i] for a in arrays) for i in range(count)]
+        return [SweepRow(*(a[i] for a in arrays)) for i in range(count)]
 
-    def save(self, task: int, start: int, rows: list[tuple]) -> None:
+    def save(self, task: int, start: int, rows: list[SweepRow]) -> None:
         g = self.group
         sl = slice(start, start + len(rows))
-        for k, name in enumerate(FIELDS):
-            g[name][sl] = np.array([r[k] for r in rows])
+        for name in FIELDS:
+            g[name][sl] = np.array([getattr(r, name) for r in rows])
         g["done"][task] = True       # last: a task counts as finished only once its rows are on disk

@@ -25,11 +25,19 @@ from pathlib import Path
 
 import numpy as np
 
+from geardyn.analysis.classify import classify
 from geardyn.analysis.lyapunov import top_lyapunov
-from geardyn.analysis.store import ChunkStore
-from geardyn.dynamics.codes import Contact, ImpactKind, Status
-from geardyn.dynamics.simulate import Integration, Model, check_state, simulate
-from geardyn.dynamics.steady_state import boundary_impacts, detect_period
+from geardyn.analysis.store import ChunkStore, chunk_folder
+from geardyn.analysis.summary import ROW_FIELDS, SweepRow, TrajectorySummary, summarize
+from geardyn.dynamics.codes import StartState, Status
+from geardyn.dynamics.models import start_point
+from geardyn.dynamics.simulate import (
+    Integration,
+    Model,
+    Trajectory,
+    check_state,
+    simulate,
+)
 from geardyn.parameters.dimensionless import DimensionlessParameters
 from geardyn.physics.errors import InvalidParameter, check_count
 
@@ -62,41 +70,66 @@ class SweepResult:
     state_fractions: np.ndarray
     direction: str
 
+    def record(self) -> dict:
+        """The JSON-able record of one direction (null: no period, no exponent), with the
+        motion of every value (:func:`~geardyn.analysis.classify.classify`) and the
+        :func:`transitions`."""
+        return {"direction": self.direction, "values": self.values.tolist(), "period": _periods(self.period),
+                "tle": _exponents(self.tle), "motion": [classify(int(p), float(t)) for p, t in zip(self.period, self.tle)],
+                "state_fractions": self.state_fractions.tolist(), "status": self.status.tolist(),
+                "transitions": transitions(self)}
+
+
+def _periods(period: np.ndarray) -> list:
+    return np.where(period < 0, None, period).tolist()
+
+
+def _exponents(tle: np.ndarray) -> list:
+    return np.where(np.isfinite(tle), tle, None).tolist()
+
+
+def _exponent(model: Model, tr: Trajectory, integration: Integration) -> float | None:
+    """The top Lyapunov exponent over the sampled periods of ``tr`` (Benettin, from its
+    first sampled state); None for a failed run (a failed point is data: its status)."""
+    if tr.status != Status.OK:
+        return None
+    tle, _ = top_lyapunov(model, tr.params, periods=tr.periods, transient=0, x0=tuple(tr.poincare[tr.transient]),
+                          integration=integration)
+    return tle
+
 
 def _one(model: Model, params: DimensionlessParameters, x0, transient: int, samples: int, lyapunov: bool,
-         integration: Integration):
-    tr = simulate(model, params, periods=samples, transient=transient, x0=x0,
+         integration: Integration) -> TrajectorySummary:
+    """The summary of one value of a sweep, its exponent with ``lyapunov``."""
+    tr = simulate(model, params, periods=samples, transient=transient, x0=_start(model, params, x0),
                   integration=dataclasses.replace(integration, samples_per_period=STATE_SAMPLES))
-    points = tr.poincare[transient + 1:]
-    period = detect_period(tr.poincare[transient:])
-    impacts = boundary_impacts(tr, transient * params.period)
-    tle = math.nan
-    if lyapunov and tr.status == Status.OK:          # a failed point is data: its status, no exponent
-        tle, _ = top_lyapunov(model, params, periods=samples, transient=0, x0=tuple(tr.poincare[transient]),
-                              integration=integration)
-    per_period = (impacts.count["surface"] + impacts.count["back"]) / samples
-    boundary = np.isin(tr.impacts["kind"], (ImpactKind.SURFACE_BOUNDARY, ImpactKind.BACK_BOUNDARY)) & (
-        tr.impacts["time"] >= transient * params.period)
-    phase = (tr.impacts["time"][boundary] / params.period) % 1.0
-    double_share = float(np.mean(phase < model.excitation.double_zone_fraction)) if phase.size else math.nan
-    fractions = (np.array([np.mean(tr.contact == c) for c in Contact])
-                 if tr.contact.size else np.full(3, math.nan))     # a run that failed before its samples
-    return (points, -1 if period is None else period, tle, int(tr.status), per_period, double_share, fractions,
-            tuple(tr.poincare[-1]))
+    return summarize(model, tr, _exponent(model, tr, integration) if lyapunov else None)
 
 
-def _chunk(model, base, points, x0, transient, samples, lyapunov, integration, chain):
-    """Results for a list of parameter overrides (dicts); ``chain`` seeds each point with
+def _start(model: Model, params: DimensionlessParameters, x0) -> tuple[float, float]:
+    """The initial state at ``params``: ``x0`` itself, or the state of a ``StartState`` there."""
+    return start_point(model, params, x0) if isinstance(x0, StartState) else x0
+
+
+def _chunk(model, base, points, x0, transient, samples, lyapunov, integration, chain) -> list[SweepRow]:
+    """Rows for a list of parameter overrides (dicts); ``chain`` seeds each point with
     the previous point's final state."""
     out = []
     state = x0
     for overrides in points:
         params = dataclasses.replace(base, **{k: float(v) for k, v in overrides.items()})
-        res = _one(model, params, state, transient, samples, lyapunov, integration)
-        out.append(res[:7])
-        if chain and all(math.isfinite(c) for c in res[7]):
-            state = res[7]
+        summary = _one(model, params, state, transient, samples, lyapunov, integration)
+        out.append(summary.row())
+        if chain and all(math.isfinite(c) for c in summary.last_state):
+            state = summary.last_state
     return out
+
+
+def _column(rows: list[SweepRow], name: str, shape: tuple[int, ...] | None = None) -> np.ndarray:
+    """One field of every row as an array (the period and status as int64), reshaped to
+    ``shape`` (plus the field's own dimensions) when given."""
+    values = np.array([getattr(r, name) for r in rows], dtype=np.int64 if name in ("period", "status") else float)
+    return values if shape is None else values.reshape(shape + values.shape[1:])
 
 
 def _run(tasks, model, base, x0, common, pool, progress, store=None):
@@ -139,7 +172,8 @@ def _validate(base, vary_values: dict[str, np.ndarray], transient: int, samples:
     (``chains``: how many times the values are run, 2 for a continuation both ways)."""
     check_count("transient", transient, 0, 10**6)
     check_count("samples", samples, 1, 10**5)
-    check_state(x0)
+    if not isinstance(x0, StartState):
+        check_state(x0)
     points = chains * math.prod(values.size for values in vary_values.values())
     if points * samples > MAX_POINTS:
         raise InvalidParameter("num", f"{points} values x {samples} samples would keep {points * samples:.3g} Poincare "
@@ -185,13 +219,19 @@ def _executor(executor):
 
 def sweep(model: Model, base: DimensionlessParameters, vary: str, values: Sequence[float], transient: int = 300,
           samples: int = 100, lyapunov: bool = False, continuation: str | None = None,
-          executor: Executor | int | None = None, chunk_size: int = 16, x0: tuple[float, float] = (0.0, 0.0),
+          executor: Executor | int | None = None, chunk_size: int = 16,
+          x0: tuple[float, float] | StartState = (0.0, 0.0),
           integration: Integration = Integration(rtol=1e-9, atol=1e-11), progress=None,
           store: str | Path | None = None, description: dict | None = None) -> list[SweepResult]:
-    """One :class:`SweepResult` per direction ("fixed", or "up" / "down"). ``progress(n)``
-    is called as each chunk of n values finishes. With ``store`` (a directory) every
-    finished chunk is written there at once (zarr) and a rerun of the same sweep resumes
-    from it; ``description`` (JSON-able) is added to the sweep's fingerprint."""
+    """One :class:`SweepResult` per direction ("fixed", or "up" / "down"). Every value
+    starts from ``x0``, (x, x') or a :class:`~geardyn.dynamics.codes.StartState` taken at
+    that value (a continuation: its first value). ``progress(n)`` is called as each chunk
+    of n values finishes. With ``store`` (the path that the sweep's result will be written
+    to) every finished chunk is written at once to the zarr store
+    ``chunk_folder(store) / model.name`` (:func:`~geardyn.analysis.store.chunk_folder`) and
+    a rerun of the same sweep resumes from it; ``remove_chunk_folder(store)`` removes the
+    chunks once the result is written. ``description`` (JSON-able) is added to the sweep's
+    fingerprint."""
     values = np.asarray(values, dtype=float)
     _validate(base, {vary: values}, transient, samples, x0, chains=2 if continuation == "both" else 1)
     if continuation not in (None, "up", "down", "both"):
@@ -210,19 +250,15 @@ def sweep(model: Model, base: DimensionlessParameters, vary: str, values: Sequen
         if store is not None:
             fingerprint = {"model": repr(model), "base": dataclasses.asdict(base), "vary": vary,
                            "tasks": [t[0] for t in tasks], "directions": list(directions), "common": repr(common),
-                           "x0": list(x0), "extra": description or {}}
-            chunks = ChunkStore(store, fingerprint, len(tasks), int(values.size * len(directions)), samples)
+                           "x0": x0.label if isinstance(x0, StartState) else list(x0), "extra": description or {}}
+            chunks = ChunkStore(chunk_folder(store) / model.name, fingerprint, len(tasks), int(values.size * len(directions)), samples)
         rows = iter(_run(tasks, model, base, x0, common, pool, progress, chunks))
         results = []
         for direction, parts in directions.items():
             flat = [r for _ in parts for r in next(rows)]
             results.append(SweepResult(
-                vary=vary, values=np.concatenate(parts), poincare=np.array([r[0] for r in flat]),
-                period=np.array([r[1] for r in flat], dtype=np.int64), tle=np.array([r[2] for r in flat]),
-                status=np.array([r[3] for r in flat], dtype=np.int64),
-                impacts_per_period=np.array([r[4] for r in flat]),
-                double_zone_share=np.array([r[5] for r in flat]), state_fractions=np.array([r[6] for r in flat]),
-                direction=direction))
+                vary=vary, values=np.concatenate(parts), direction=direction,
+                **{name: _column(flat, name) for name in ROW_FIELDS}))
         return results
     finally:
         if own and pool is not None:
@@ -242,13 +278,25 @@ class MapResult:
     impacts_per_period: np.ndarray
     state_fractions: np.ndarray
 
+    def record(self) -> dict:
+        """The JSON-able record of the map (null: no period, no exponent)."""
+        return {"vary": [name for name, _ in self.axes], "values": [v.tolist() for _, v in self.axes],
+                "period": _periods(self.period), "tle": _exponents(self.tle),
+                "impacts_per_period": self.impacts_per_period.tolist(),
+                "state_fractions": self.state_fractions.tolist(), "status": self.status.tolist()}
+
+
+#: The row fields a map keeps.
+MAP_FIELDS = ("period", "tle", "status", "impacts_per_period", "state_fractions")
+
 
 def parameter_map(model: Model, base: DimensionlessParameters, first: tuple[str, Sequence[float]],
                   second: tuple[str, Sequence[float]], transient: int = 300, samples: int = 100,
                   lyapunov: bool = True, executor: Executor | int | None = None, chunk_size: int = 16,
-                  x0: tuple[float, float] = (0.0, 0.0), integration: Integration = Integration(rtol=1e-9, atol=1e-11),
-                  progress=None) -> MapResult:
-    """Period, top Lyapunov exponent and impacts per period over a grid of two parameters."""
+                  x0: tuple[float, float] | StartState = (0.0, 0.0),
+                  integration: Integration = Integration(rtol=1e-9, atol=1e-11), progress=None) -> MapResult:
+    """Period, top Lyapunov exponent and impacts per period over a grid of two parameters,
+    every point started from ``x0`` (as in :func:`sweep`)."""
     (n1, v1), (n2, v2) = (first[0], np.asarray(first[1], dtype=float)), (second[0], np.asarray(second[1], dtype=float))
     if n1 == n2:
         raise InvalidParameter("vary", f"give two different parameters, got {n1!r} twice")
@@ -263,11 +311,7 @@ def parameter_map(model: Model, base: DimensionlessParameters, first: tuple[str,
         if own and pool is not None:
             pool.shutdown()
     shape = (v1.size, v2.size)
-    return MapResult(axes=((n1, v1), (n2, v2)), period=np.array([r[1] for r in flat]).reshape(shape),
-                     tle=np.array([r[2] for r in flat]).reshape(shape),
-                     status=np.array([r[3] for r in flat]).reshape(shape),
-                     impacts_per_period=np.array([r[4] for r in flat]).reshape(shape),
-                     state_fractions=np.array([r[6] for r in flat]).reshape(shape + (3,)))
+    return MapResult(axes=((n1, v1), (n2, v2)), **{name: _column(flat, name, shape) for name in MAP_FIELDS})
 
 
 def transitions(result: SweepResult, jump: float = 0.05) -> list[dict]:
@@ -281,7 +325,7 @@ def transitions(result: SweepResult, jump: float = 0.05) -> list[dict]:
     for i in range(1, len(vals)):
         a, b = int(per[i - 1]), int(per[i])
         value = float(0.5 * (vals[i - 1] + vals[i]))
-        label = lambda p: "non-periodic" if p < 0 else f"period-{p}"  # noqa: E731
+        label = lambda p: "non-periodic" if p < 0 else f"period-{p}"
         if a != b:
             if a > 0 and b == 2 * a:
                 kind = "period-doubling"

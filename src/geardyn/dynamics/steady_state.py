@@ -1,6 +1,6 @@
 """Steady state of a trajectory: period detection on the Poincare section, the number of
 meshing cycles to reach the steady state, and runs of consecutive boundary impacts
-(paper 4.3-4.4, 4.7).
+(paper 4.3-4.4, 4.7); :mod:`geardyn.analysis.summary` puts them together.
 
 Period detection: the smallest k <= ``max_period`` for which the last ``window`` Poincare
 points repeat after k periods within ``tol`` (max norm, relative to 1 + the size of the
@@ -14,9 +14,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from geardyn.dynamics.codes import Contact, ImpactKind, Outcome
+from geardyn.dynamics.codes import ImpactKind, Outcome
 from geardyn.dynamics.simulate import Trajectory
-
 
 #: The longest period looked for (mesh periods).
 MAX_PERIOD = 64
@@ -82,14 +81,3 @@ def boundary_impacts(tr: Trajectory, start_time: float = -np.inf) -> BoundaryImp
             run = 0
     return BoundaryImpacts(count, longest, sticks)
 
-
-def motion_type(tr: Trajectory, period: int | None) -> str:
-    """A label like the paper's: "period-2 with disengagement", "non-periodic" (chaotic or
-    quasi-periodic; the top Lyapunov exponent tells them apart), or the failed status."""
-    if tr.status != 0:
-        return f"failed ({tr.status.name.lower()})"
-    disengaged = bool(np.any(tr.contact == Contact.DISENGAGED))
-    back = bool(np.any(tr.contact == Contact.BACK))
-    label = f"period-{period}" if period is not None else "non-periodic"
-    extras = [text for flag, text in ((disengaged, "disengagement"), (back, "tooth back contact")) if flag]
-    return label + (" with " + " and ".join(extras) if extras else "")

@@ -4,6 +4,7 @@ attributes and provenance (package version, the gear pair, the model options).""
 from __future__ import annotations
 
 import dataclasses
+import enum
 import json
 import math
 from pathlib import Path
@@ -11,7 +12,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from geardyn.dynamics.codes import Contact, ImpactKind, Outcome, Status, flags
+from geardyn.dynamics.codes import Coded, Contact, ImpactKind, Outcome, Status, flags
 from geardyn.dynamics.steady_state import MAX_PERIOD
 from geardyn.io.files import write_atomic, write_zarr
 from geardyn.io.outputs import KIND_KEY, Target
@@ -34,6 +35,32 @@ def pair_record(pair: GearPair) -> dict:
     rec = dataclasses.asdict(pair)
     rec["pressure_angle_deg"] = math.degrees(rec.pop("pressure_angle"))
     return rec
+
+
+def model_attributes(model) -> dict:
+    """Every option of a dimensionless model (``ImpactModel`` / ``ImpactFreeModel``) and of
+    its excitation as JSON-able values (codes and enums by their label or value); the gear
+    pair is recorded on its own (:func:`model_provenance`)."""
+    ex = model.excitation
+    record = {"model": model.name, **{f.name: getattr(ex, f.name) for f in dataclasses.fields(ex) if f.name != "pair"}}
+    record |= {f.name: getattr(model, f.name) for f in dataclasses.fields(model) if f.name not in ("excitation", "name")}
+    return {name: _plain(value) for name, value in record.items()}
+
+
+def _plain(value):
+    if isinstance(value, Coded):
+        return value.label
+    if isinstance(value, enum.Enum):
+        return value.value
+    return dataclasses.asdict(value) if dataclasses.is_dataclass(value) else value
+
+
+def model_provenance(model, **options) -> dict[str, str]:
+    """netCDF-safe attributes of a result of ``model``: package version, the gear pair,
+    every model option (``model_options``, :func:`model_attributes`) and the run's
+    ``options``, as JSON text."""
+    plain = {name: _plain(value) for name, value in options.items()}
+    return {**provenance(model.excitation.pair, **plain), "model_options": json.dumps(model_attributes(model))}
 
 
 def provenance(pair: GearPair, **options) -> dict[str, str]:
@@ -93,8 +120,9 @@ def write_dataset(ds: xr.Dataset, target: Target) -> Path:
     return write_zarr(ds, target.path) if target.path.suffix.lower() == ".zarr" else write_netcdf(ds, target.path)
 
 
-def trajectory_dataset(tr, **options) -> xr.Dataset:
-    """A :class:`~geardyn.dynamics.simulate.Trajectory` as a Dataset (dimensionless units)."""
+def trajectory_dataset(tr, model, **options) -> xr.Dataset:
+    """A :class:`~geardyn.dynamics.simulate.Trajectory` of ``model`` as a Dataset
+    (dimensionless units), with the model's options (:func:`model_provenance`)."""
     one = {"units": "1"}
     ds = xr.Dataset(
         {
@@ -115,16 +143,17 @@ def trajectory_dataset(tr, **options) -> xr.Dataset:
         },
         coords={"tau": ("tau", tr.time, {**one, "long_name": "dimensionless time omega_n t"}),
                 "cycle": np.arange(len(tr.poincare)), "pair": ["entering", "leaving"]},
-        attrs={"title": f"geardyn trajectory, {tr.model} model", "geardyn_version": _version(),
-               "status": tr.status.name, "transient_periods": tr.transient, "sampled_periods": tr.periods,
+        attrs={"title": f"geardyn trajectory, {tr.model} model", "status": tr.status.name,
+               "transient_periods": tr.transient, "sampled_periods": tr.periods,
                "parameters": json.dumps(dataclasses.asdict(tr.params)), "counts": json.dumps(tr.counts),
-               "options": json.dumps(options, default=str)},
+               **model_provenance(model, **options)},
     )
     return ds
 
 
-def sweep_dataset(results, model: str, base, **options) -> xr.Dataset:
-    """Sweep results (one per direction) as a Dataset with dims direction, value, sample."""
+def sweep_dataset(results, model, base, **options) -> xr.Dataset:
+    """Sweep results (one per direction) of ``model`` as a Dataset with dims direction,
+    value, sample, with the model's options (:func:`model_provenance`)."""
     first = results[0]
     order = [np.argsort(r.values) for r in results]
     one = {"units": "1"}
@@ -149,14 +178,15 @@ def sweep_dataset(results, model: str, base, **options) -> xr.Dataset:
         },
         coords={"direction": [r.direction for r in results], first.vary: ("%s" % first.vary, np.sort(first.values), one),
                 "sample": np.arange(first.poincare.shape[1]), "state": [c.label for c in Contact]},
-        attrs={"title": f"geardyn bifurcation sweep over {first.vary}, {model} model", "geardyn_version": _version(),
-               "fixed_parameters": json.dumps(dataclasses.asdict(base)), "options": json.dumps(options, default=str)},
+        attrs={"title": f"geardyn bifurcation sweep over {first.vary}, {model.name} model",
+               "fixed_parameters": json.dumps(dataclasses.asdict(base)), **model_provenance(model, **options)},
     )
     return ds
 
 
-def map_dataset(result, model: str, base, **options) -> xr.Dataset:
-    """A 2-D parameter map as a Dataset with the two parameters as dims."""
+def map_dataset(result, model, base, **options) -> xr.Dataset:
+    """A 2-D parameter map of ``model`` as a Dataset with the two parameters as dims, with
+    the model's options (:func:`model_provenance`)."""
     (n1, v1), (n2, v2) = result.axes
     one = {"units": "1"}
     dims = (n1, n2)
@@ -168,5 +198,5 @@ def map_dataset(result, model: str, base, **options) -> xr.Dataset:
          "state_fraction": (dims + ("state",), result.state_fractions,
                             {**one, "long_name": "fraction of the sampled time in each meshing state"})},
         coords={n1: (n1, v1, one), n2: (n2, v2, one), "state": [c.label for c in Contact]},
-        attrs={"title": f"geardyn map over {n1} and {n2}, {model} model", "geardyn_version": _version(),
-               "fixed_parameters": json.dumps(dataclasses.asdict(base)), "options": json.dumps(options, default=str)})
+        attrs={"title": f"geardyn map over {n1} and {n2}, {model.name} model",
+               "fixed_parameters": json.dumps(dataclasses.asdict(base)), **model_provenance(model, **options)})

@@ -30,7 +30,7 @@ from contextlib import ExitStack, contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
-from geardyn.analysis.store import is_chunk_store
+from geardyn.analysis.store import chunk_folder, is_chunk_folder
 from geardyn.physics.errors import InvalidParameter
 
 #: The attribute / metadata key under which every result records its kind.
@@ -56,7 +56,7 @@ class Target:
 
     @property
     def chunks(self) -> Path:
-        return self.path.with_name(self.path.name + ".chunks")
+        return chunk_folder(self.path)
 
     def error(self, message: str) -> InvalidParameter:
         return InvalidParameter(self.option, f"{self.path}: {message}")
@@ -144,21 +144,9 @@ def _check(t: Target, overwrite: bool) -> None:
             raise t.error(f"exists and is not a geardyn {t.kind} result; geardyn never replaces it: choose another name")
         if not overwrite:
             raise t.error(f"holds an earlier geardyn {t.kind} result; pass --overwrite to replace it")
-    if t.kind == "sweep" and os.path.lexists(t.chunks) and not _is_chunk_folder(t.chunks):
+    if t.kind == "sweep" and os.path.lexists(t.chunks) and not is_chunk_folder(t.chunks):
         raise InvalidParameter(t.option, f"{t.chunks} exists and is not a geardyn sweep store "
                                          "(or is damaged): remove it or choose another name")
-
-
-def _is_chunk_folder(path: Path) -> bool:
-    """A folder of sweep stores (one per model) that an interrupted geardyn sweep left."""
-    return path.is_dir() and not path.is_symlink() and all(is_chunk_store(p) for p in path.iterdir())
-
-
-def remove_chunks(target: Target) -> None:
-    """Remove the target's folder of finished chunks once the result is written (only if
-    it is geardyn's)."""
-    if _is_chunk_folder(target.chunks):
-        shutil.rmtree(target.chunks)
 
 
 _PART = re.compile(r"\.[A-Za-z0-9_]{8}\.part")

@@ -8,15 +8,10 @@ import dataclasses
 import numpy as np
 
 from geardyn.analysis.lyapunov import compare_lyapunov
+from geardyn.analysis.summary import summarize
 from geardyn.dynamics.models import ImpactFreeModel, ImpactModel
-from geardyn.dynamics.simulate import Trajectory, simulate
-from geardyn.dynamics.steady_state import (
-    MAX_PERIOD,
-    boundary_impacts,
-    detect_period,
-    motion_type,
-    steady_state_cycles,
-)
+from geardyn.dynamics.simulate import simulate
+from geardyn.dynamics.steady_state import MAX_PERIOD, detect_period, steady_state_cycles
 from geardyn.parameters.calibration import calibrate
 from geardyn.parameters.dimensionless import DimensionlessParameters
 from geardyn.parameters.published import published
@@ -32,10 +27,6 @@ def _case_parameters(i: int, restitution: float) -> DimensionlessParameters:
                                    error=c["error"][i], backlash=c["backlash"][i], restitution=restitution)
 
 
-def _period(tr: Trajectory) -> int | None:
-    return detect_period(tr.poincare[tr.transient:])
-
-
 def cases_section(pair: GearPair, transient: int, periods: int) -> Section:
     cases = published()["cases"]
     e = calibrate(pair).restitution
@@ -44,11 +35,12 @@ def cases_section(pair: GearPair, transient: int, periods: int) -> Section:
     for i, name in enumerate(cases["names"]):
         params = _case_parameters(i, e)
         runs = {label: simulate(m, params, periods=periods, transient=transient) for label, m in models.items()}
-        found = {label: motion_type(tr, _period(tr)) for label, tr in runs.items()}
+        summaries = {label: summarize(models[label], tr) for label, tr in runs.items()}
+        found = {label: summary.motion for label, summary in summaries.items()}
         paper = cases["motion"][i]
-        for label, tr in runs.items():
-            period = _period(tr)
-            rows.append(Row(name, f"{label}: detected period (paper: {paper})", float(period or 0), "mesh periods"))
+        for label, summary in summaries.items():
+            rows.append(Row(name, f"{label}: detected period (paper: {paper})", float(summary.period or 0),
+                            "mesh periods"))
             both = compare_lyapunov(models[label], params, periods=periods, transient=transient)
             rows.append(Row(name, f"{label}: top Lyapunov exponent, two trajectories", both.benettin, "1/tau"))
             rows.append(Row(name, f"{label}: top Lyapunov exponent, saltation matrices", both.saltation, "1/tau"))
@@ -77,9 +69,9 @@ def transient_section(pair: GearPair, periods: int) -> Section:
     tr = simulate(ImpactModel(), params, periods=periods, transient=0)
     period = detect_period(tr.poincare[-min(periods // 2, 200):])
     steady = steady_state_cycles(tr.poincare, period, tol=1e-4)
-    runs = boundary_impacts(tr).longest_run
+    runs = summarize(ImpactModel(), tr).impacts.longest_run
     low = simulate(ImpactModel(), dataclasses.replace(params, damping=0.02), periods=periods, transient=0)
-    low_runs = boundary_impacts(low).longest_run
+    low_runs = summarize(ImpactModel(), low).impacts.longest_run
     rows = [Row("4.4", "meshing cycles to the steady state (Case 1, impact system)", float(steady or 0), "cycles",
                 float(t["steady_state_cycles"])),
             Row("4.4", "pinion rotations to the steady state", (steady or 0) / pair.pinion.teeth, "rotations",
@@ -93,7 +85,7 @@ def transient_section(pair: GearPair, periods: int) -> Section:
     base = DimensionlessParameters(load=0.08, omega=1.2, damping=0.1, error=0.2, restitution=e)
     for xi, paper in zip(d["damping"], d["consecutive_impacts"]):
         run = simulate(ImpactModel(), dataclasses.replace(base, damping=xi), periods=periods, transient=0)
-        counts.append(boundary_impacts(run).longest_run["surface"])
+        counts.append(summarize(ImpactModel(), run).impacts.longest_run["surface"])
         rows.append(Row("4.7", f"consecutive surface boundary impacts at xi = {xi:g}", float(counts[-1]), "impacts",
                         float(paper)))
     checks.append(Check("The number of consecutive surface boundary impacts falls as the damping grows (4.7)",

@@ -13,17 +13,26 @@ import shutil
 import numpy as np
 import pytest
 
-from geardyn.analysis.store import FIELDS, ChunkStore, fingerprint, is_chunk_store
+from geardyn.analysis.store import (
+    FIELDS,
+    ChunkStore,
+    chunk_folder,
+    fingerprint,
+    is_chunk_folder,
+    is_chunk_store,
+    remove_chunk_folder,
+)
+from geardyn.analysis.summary import SweepRow
 from geardyn.physics.errors import InvalidParameter
 
 DESCRIPTION = {"model": "impact", "vary": "omega", "values": [1.0, 1.1, 1.2, 1.3], "periods": [10, 5]}
 SAMPLES = 3
 
 
-def _row(seed: int) -> tuple:
+def _row(seed: int) -> SweepRow:
     rng = np.random.default_rng(seed)
-    return (rng.normal(size=(SAMPLES, 2)), seed % 7 - 1, float(rng.normal()), seed % 4, float(rng.uniform()),
-            float(rng.uniform()), rng.uniform(size=3))
+    return SweepRow(rng.normal(size=(SAMPLES, 2)), seed % 7 - 1, float(rng.normal()), seed % 4, float(rng.uniform()),
+                    float(rng.uniform()), rng.uniform(size=3))
 
 
 def _store(path, description=DESCRIPTION):
@@ -46,15 +55,17 @@ def test_saved_rows_come_back_exactly_after_reopening(tmp_path):
     assert (again.finished(0), again.finished(1)) == (False, True)
     loaded = again.load(2, 2)
     for got, want in zip(loaded, rows):
-        assert len(got) == len(FIELDS)
-        for g, w in zip(got, want):
-            np.testing.assert_array_equal(g, w)
+        assert isinstance(got, SweepRow)
+        for name in FIELDS:
+            np.testing.assert_array_equal(getattr(got, name), getattr(want, name), err_msg=name)
 
 
 def test_rows_not_saved_read_as_the_fill_values(tmp_path):
     store = _store(tmp_path / "sweep.zarr")
     store.save(1, 2, [_row(1), _row(2)])
-    poincare, period, tle, status, impacts, share, fractions = store.load(0, 1)[0]
+    row = store.load(0, 1)[0]
+    poincare, period, tle, status = row.poincare, row.period, row.tle, row.status
+    impacts, share, fractions = row.impacts_per_period, row.double_zone_share, row.state_fractions
     assert poincare.shape == (SAMPLES, 2) and np.isnan(poincare).all()
     assert (int(period), int(status)) == (-2, -1)
     assert np.isnan([tle, impacts, share]).all() and np.isnan(fractions).all() and fractions.shape == (3,)
@@ -111,3 +122,18 @@ def test_a_damaged_store_is_one_clear_error(tmp_path, damage):
         with pytest.raises(InvalidParameter, match="damaged") as info:
             _store(path).load(0, 2)
     assert info.value.field == "out"
+
+
+def test_the_chunks_of_a_result_sit_beside_it_and_only_stores_are_removed(tmp_path):
+    result = tmp_path / "omega.nc"
+    folder = chunk_folder(result)
+    assert folder == tmp_path / "omega.nc.chunks"
+    _store(folder / "impact")
+    assert is_chunk_folder(folder)
+    remove_chunk_folder(result)
+    assert not folder.exists()
+    folder.mkdir()
+    (folder / "notes.txt").write_text("mine", encoding="utf-8")
+    assert not is_chunk_folder(folder)
+    remove_chunk_folder(result)
+    assert (folder / "notes.txt").read_text(encoding="utf-8") == "mine"

@@ -30,6 +30,7 @@ import numpy as np
 import pytest
 
 import geardyn.analysis.sweep as sweep_module
+from geardyn.analysis.store import chunk_folder, is_chunk_store
 from geardyn.analysis.sweep import SweepResult, sweep, transitions
 from geardyn.dynamics.codes import Contact
 from geardyn.dynamics.models import ImpactFreeModel, ImpactModel
@@ -338,6 +339,7 @@ def test_a_stored_sweep_resumes_without_recomputing(monkeypatch, tmp_path, seria
     store = tmp_path / "sweep.zarr"
     (first,) = sweep(MODEL, BASE, "omega", VALUES, lyapunov=True, chunk_size=5, store=store, **RUN)
     _assert_same(serial, first)
+    assert is_chunk_store(chunk_folder(store) / MODEL.name) and not store.exists()   # beside the result, by model
     monkeypatch.setattr(sweep_module, "simulate", _no_work)
     done = []
     (again,) = sweep(MODEL, BASE, "omega", VALUES, lyapunov=True, chunk_size=5, store=store, progress=done.append,

@@ -10,9 +10,10 @@ import numpy as np
 import pytest
 import xarray as xr
 
+from geardyn.analysis.store import remove_chunk_folder
 from geardyn.io.datasets import write_dataset
 from geardyn.io.files import write_text_atomic
-from geardyn.io.outputs import HTML_MARKER, KIND_KEY, Target, claim, kind_of, remove_chunks
+from geardyn.io.outputs import HTML_MARKER, KIND_KEY, Target, claim, kind_of
 from geardyn.physics.errors import InvalidParameter
 
 
@@ -128,7 +129,7 @@ def test_a_folder_of_chunks_that_is_not_ours_is_refused_and_kept(tmp_path):
     target.chunks.mkdir()
     (target.chunks / "notes.txt").write_text("mine", encoding="utf-8")
     _refused(target, "not a geardyn sweep store")
-    remove_chunks(target)
+    remove_chunk_folder(target.path)
     assert (target.chunks / "notes.txt").is_file()
 
 

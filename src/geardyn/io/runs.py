@@ -1,0 +1,74 @@
+"""The dynamic runs whose results can go to a file, each one call for the command line:
+one trajectory (:func:`trajectory_run`), a bifurcation sweep of one or more models
+(:func:`bifurcation_run`) and a 2-D map (:func:`map_run`). With an output
+:class:`~geardyn.io.outputs.Target` (claimed by the caller) the result is written there
+with every model option (:func:`~geardyn.io.datasets.model_provenance`); a sweep keeps its
+finished chunks beside the target while it runs (``NAME.chunks``, see
+:func:`geardyn.analysis.sweep.sweep`), so that the same call resumes after an
+interruption, and removes them once the result is written."""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Sequence
+
+from geardyn.analysis.lyapunov import top_lyapunov
+from geardyn.analysis.store import remove_chunk_folder
+from geardyn.analysis.summary import TrajectorySummary, summarize
+from geardyn.analysis.sweep import MapResult, SweepResult, parameter_map, sweep
+from geardyn.dynamics.codes import Status
+from geardyn.dynamics.simulate import Integration, Model, Trajectory, simulate
+from geardyn.io.datasets import (
+    map_dataset,
+    model_attributes,
+    sweep_dataset,
+    trajectory_dataset,
+    write_dataset,
+)
+from geardyn.io.outputs import Target
+from geardyn.parameters.dimensionless import DimensionlessParameters
+
+
+def trajectory_run(model: Model, params: DimensionlessParameters, *, periods: int, transient: int,
+                   x0: tuple[float, float], integration: Integration, lyapunov: bool = False,
+                   out: Target | None = None) -> tuple[Trajectory, TrajectorySummary]:
+    """``simulate`` and :func:`~geardyn.analysis.summary.summarize` one trajectory (with the
+    top Lyapunov exponent over the sampled periods when ``lyapunov``); written to ``out``."""
+    tr = simulate(model, params, periods=periods, transient=transient, x0=x0, integration=integration)
+    tle = None
+    if lyapunov and tr.status == Status.OK:
+        tle, _ = top_lyapunov(model, params, periods=periods, transient=transient, x0=x0, integration=integration)
+    if out is not None:
+        write_dataset(trajectory_dataset(tr, model, integration=integration), out)
+    return tr, summarize(model, tr, tle)
+
+
+def bifurcation_run(models: dict[str, Model], base: DimensionlessParameters, vary: str, values: Sequence[float], *,
+                    out: Target | None = None, **options) -> dict[str, list[SweepResult]]:
+    """:func:`~geardyn.analysis.sweep.sweep` of every model (``options`` are the sweep's),
+    by name; with ``out`` one file with a ``model`` dimension (its ``model_options``
+    attribute maps each model's name to its options), the chunks kept beside ``out``
+    until it is written."""
+    store = None if out is None else out.path
+    results = {name: sweep(m, base, vary, values, store=store, **options) for name, m in models.items()}
+    if out is not None:
+        import xarray as xr
+
+        settings = {k: options[k] for k in ("transient", "samples", "continuation", "x0") if k in options}
+        ds = xr.concat([sweep_dataset(runs, models[name], base, **settings).expand_dims(model=[name])
+                        for name, runs in results.items()], dim="model")
+        ds.attrs["model_options"] = json.dumps({name: model_attributes(m) for name, m in models.items()})
+        write_dataset(ds, out)
+        remove_chunk_folder(out.path)
+    return results
+
+
+def map_run(model: Model, base: DimensionlessParameters, first: tuple[str, Sequence[float]],
+            second: tuple[str, Sequence[float]], *, out: Target | None = None, **options) -> MapResult:
+    """:func:`~geardyn.analysis.sweep.parameter_map` (``options`` are its own); written to
+    ``out``."""
+    result = parameter_map(model, base, first, second, **options)
+    if out is not None:
+        settings = {k: options[k] for k in ("transient", "samples", "x0") if k in options}
+        write_dataset(map_dataset(result, model, base, **settings), out)
+    return result

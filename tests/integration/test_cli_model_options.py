@@ -1,0 +1,109 @@
+"""The model options on every dynamic command (issue 11): ``simulate``, ``bifurcation``
+and ``map`` take the same flags, build the model from them, record every model option in
+their output file, and refuse what does not apply with one line.
+
+References: the model fields of ``geardyn.dynamics.models.ImpactModel`` and the codes'
+labels (``geardyn.dynamics.codes``); the static contact start x = D + F / k_c(0) of
+``models.start_point``; the CLI contract of tests/integration/test_cli.py."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+import xarray as xr
+from typer.testing import CliRunner
+
+from geardyn.dynamics.models import ImpactModel, start_point
+from geardyn.parameters.dimensionless import DimensionlessParameters
+from tests.integration.test_cli import _table1_text, assert_user_error, ok_json, run
+
+pytestmark = pytest.mark.filterwarnings("ignore::geardyn.physics.errors.GeardynWarning")
+
+BIFURCATION = ("bifurcation", "--model", "impact", "--vary", "omega", "--start", "1.0", "--stop", "1.2", "--num", "2",
+               "--transient", "5", "--samples", "5")
+MAP = ("map", "--vary", "omega,load", "--start", "1.0,0.1", "--stop", "1.2,0.2", "--num", "2,2", "--transient", "5",
+       "--samples", "5")
+IMPACT_FLAGS = ("--boundary-law", "rebound", "--damping-rule", "per-pair", "--no-switching", "--pulse-time", "model",
+                "--boundary-restitution", "0.7", "--no-damping-in-backlash", "--law", "hunt-crossley")
+EXPECTED = {"boundary_law": "rebound", "damping_rule": "per-pair", "switching": False, "pulse_time": "model",
+            "boundary_restitution": 0.7, "damping_in_backlash": False, "hysteresis": "hunt-crossley"}
+
+
+@pytest.fixture(scope="module")
+def runner():
+    return CliRunner()
+
+
+def test_bifurcation_takes_the_impact_model_options_and_records_them(runner, tmp_path):
+    path = tmp_path / "b.nc"
+    data = ok_json(runner, *BIFURCATION, *IMPACT_FLAGS, "--stiffness", "square", "--stiffness-ratio", "1.5",
+                   "--no-friction", "--start-state", "contact", "--rtol", "1e-8", "--out", path)
+    assert data["models"]["impact"][0]["status"] == [0, 0]
+    with xr.open_dataset(path) as ds:
+        recorded = json.loads(ds.attrs["model_options"])["impact"]
+        options = json.loads(ds.attrs["options"])
+    assert {k: recorded[k] for k in EXPECTED} == EXPECTED
+    assert (recorded["stiffness"], recorded["stiffness_ratio"], recorded["friction"]) == ("square", 1.5, False)
+    assert options["x0"] == "contact"
+    assert not (tmp_path / "b.nc.chunks").exists()               # the chunks go once the file is written
+
+
+def test_bifurcation_both_models_with_a_config(runner, tmp_path):
+    config = tmp_path / "pair.toml"
+    config.write_text(_table1_text(), encoding="utf-8")
+    data = ok_json(runner, *BIFURCATION[:2], "both", *BIFURCATION[3:], "--config", config, "--boundary-law", "absorb",
+                   "--x0", "1.2", "0")
+    assert set(data["models"]) == {"impact", "impact-free"}
+
+
+def test_map_takes_the_model_options_and_records_them(runner, tmp_path):
+    path = tmp_path / "m.nc"
+    data = ok_json(runner, *MAP, *IMPACT_FLAGS, "--x0", "1.2", "0", "--out", path)
+    assert len(data["period"]) == 2 and len(data["period"][0]) == 2
+    with xr.open_dataset(path) as ds:
+        recorded = json.loads(ds.attrs["model_options"])
+    assert {k: recorded[k] for k in EXPECTED} == EXPECTED
+    assert recorded["model"] == "impact"
+
+
+def test_simulate_starts_in_static_contact(runner):
+    data = ok_json(runner, "simulate", "--transient", "0", "--periods", "2", "--start-state", "contact")
+    params = DimensionlessParameters(**data["parameters"])
+    assert data["poincare"][0] == pytest.approx(list(start_point(ImpactModel(), params, "contact")), abs=1e-15)
+    assert data["poincare"][0][0] > params.backlash                 # on the tooth surface, not at rest
+
+
+def test_simulate_records_every_model_option(runner, tmp_path):
+    path = tmp_path / "t.nc"
+    ok_json(runner, "simulate", "--transient", "2", "--periods", "2", *IMPACT_FLAGS, "--out", path)
+    with xr.open_dataset(path) as ds:
+        recorded = json.loads(ds.attrs["model_options"])
+    assert {k: recorded[k] for k in EXPECTED} == EXPECTED
+
+
+@pytest.mark.parametrize("command", [BIFURCATION, MAP, ("simulate", "--transient", "2", "--periods", "2")],
+                         ids=["bifurcation", "map", "simulate"])
+@pytest.mark.parametrize("flag", [("--boundary-law", "paper"), ("--no-switching",), ("--law", "flores"),
+                                  ("--damping-rule", "uniform"), ("--pulse-time", "model"),
+                                  ("--boundary-restitution", "0.5"), ("--damping-in-backlash",)],
+                         ids=lambda f: f[0])
+def test_impact_model_options_are_refused_for_the_impact_free_model(runner, command, flag):
+    line = assert_user_error(run(runner, *command, "--model", "impact-free", *flag, "--json"), "impact model only")
+    assert flag[0].lstrip("-").removeprefix("no-") in line
+
+
+@pytest.mark.parametrize("args, mention", [
+    (("--damping-rule", "odd"), "--damping-rule"),
+    (("--boundary-law", "elastic"), "--boundary-law"),
+    (("--pulse-time", "wall"), "--pulse-time"),
+    (("--start-state", "flying"), "--start-state"),
+    (("--stiffness", "cubic"), "--stiffness"),
+    (("--start-state", "rest", "--x0", "0", "0"), "not both"),
+    (("--boundary-restitution", "2"), "boundary_restitution"),
+])
+@pytest.mark.parametrize("command", [BIFURCATION, MAP], ids=["bifurcation", "map"])
+def test_bad_model_options_are_one_line_naming_the_option(runner, tmp_path, command, args, mention):
+    out = tmp_path / "never.nc"
+    assert_user_error(run(runner, *command, *args, "--out", out, "--json"), mention)
+    assert not out.exists()

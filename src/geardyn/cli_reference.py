@@ -3,15 +3,23 @@ that it cannot drift: ``python -m geardyn.cli_reference > docs/cli.md``."""
 
 from __future__ import annotations
 
+import enum
+
 import typer.main
 
 from geardyn.cli import app
 
 
+def _plain(value):
+    return value.value if isinstance(value, enum.Enum) else value
+
+
 def _param_line(p) -> str:
     names = " / ".join(p.opts + list(getattr(p, "secondary_opts", [])))
-    default = "" if p.default is None or getattr(p, "is_flag", False) and not p.default else f" (default: {p.default})"
-    return f"| `{names}` | {p.help or ''}{default} |"
+    default = "" if p.default is None or getattr(p, "is_flag", False) and not p.default else f" (default: {_plain(p.default)})"
+    choices = getattr(getattr(p, "type_descriptor", None), "choices", None)
+    among = f" [{', '.join(str(_plain(c)) for c in choices)}]" if choices else ""
+    return f"| `{names}` | {p.help or ''}{among}{default} |"
 
 
 def reference() -> str:

@@ -83,3 +83,12 @@ def test_simulate_writes_netcdf_and_plots(runner, tmp_path):
 ])
 def test_simulate_bad_input(runner, args, mention):
     assert_user_error(run(runner, "simulate", *args, "--json"), mention)
+
+
+def test_simulate_lyapunov_of_a_stable_period_one_orbit(runner):
+    """Case 1, impact-free (paper 4.3: period-1): with --lyapunov the summary carries a
+    negative exponent (a stable orbit contracts) and the classifier still names the period."""
+    data = ok_json(runner, "simulate", "--model", "impact-free", "--periods", "20", "--transient", "200", "--lyapunov")
+    assert data["period"] == 1 and data["motion"].startswith("period-1")
+    assert isinstance(data["tle"], float) and data["tle"] < 0
+    assert ok_json(runner, "simulate", "--model", "impact-free", "--periods", "5", "--transient", "5")["tle"] is None

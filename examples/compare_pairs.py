@@ -13,9 +13,9 @@ import sys
 import warnings
 from pathlib import Path
 
+from geardyn.analysis.summary import summarize
 from geardyn.dynamics.models import ImpactModel, MeshExcitation
 from geardyn.dynamics.simulate import simulate
-from geardyn.dynamics.steady_state import detect_period, motion_type
 from geardyn.parameters.calibration import calibrate
 from geardyn.parameters.config import load_config
 from geardyn.parameters.dimensionless import DimensionlessParameters
@@ -40,12 +40,13 @@ def main(quick: bool) -> None:
         fp = friction_along_engagement(pair, samples=65 if quick else 401)
         cycle = switching_impacts(pair, OperatingPoint(1000.0, 800.0), e)
         params = DimensionlessParameters(load=0.5, omega=1.2, damping=0.05, error=0.12, restitution=e)
-        tr = simulate(ImpactModel(MeshExcitation(pair=pair)), params, periods=periods, transient=transient)
+        model = ImpactModel(MeshExcitation(pair=pair))
+        tr = simulate(model, params, periods=periods, transient=transient)
         print(f"{name}: contact ratio {pair.contact_ratio:.4f}")
         print(f"  mesh stiffness mean {mean:.4e} N/m, double zone {double:.4e}, single zone {single:.4e}")
         print(f"  friction at mesh-in {fp.mu_mesh_in:.4f}, at mesh-out {fp.mu_mesh_out:.4f}")
         print("  switching peaks (N): " + ", ".join(f"{k} {v.peak_force:.2f}" for k, v in cycle.impacts.items()))
-        print(f"  Case 1 with impacts: {motion_type(tr, detect_period(tr.poincare[transient:]))}")
+        print(f"  Case 1 with impacts: {summarize(model, tr).motion}")
 
 
 if __name__ == "__main__":

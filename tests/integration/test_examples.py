@@ -27,6 +27,7 @@ def test_compare_pairs_script_runs():
     assert proc.returncode == 0, proc.stderr
     for name in ("paper Table 1", "steel_1to1", "high_contact_ratio"):
         assert f"{name}: contact ratio" in proc.stdout
+    assert proc.stdout.count("  Case 1 with impacts: ") == 3          # the motion label of each pair
 
 
 @pytest.mark.parametrize("path", PAIRS, ids=lambda p: p.stem)

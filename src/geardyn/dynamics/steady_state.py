@@ -61,23 +61,23 @@ class BoundaryImpacts:
     sticks: dict[str, int]
 
 
-def boundary_impacts(tr: Trajectory, start_time: float = -np.inf) -> BoundaryImpacts:
-    """Boundary impact statistics from the impact log, for impacts after ``start_time``."""
-    imp = tr.impacts
-    names = {ImpactKind.SURFACE_BOUNDARY: "surface", ImpactKind.BACK_BOUNDARY: "back"}
-    mask = np.isin(imp["kind"], list(names)) & (imp["time"] >= start_time)
-    count = {n: 0 for n in names.values()}
-    longest = {n: 0 for n in names.values()}
-    sticks = {n: 0 for n in names.values()}
-    run, current = 0, None
-    for kind, outcome in zip(imp["kind"][mask], imp["outcome"][mask]):
-        name = names[int(kind)]
-        count[name] += 1
-        sticks[name] += int(outcome == Outcome.STICK)
-        run = run + 1 if name == current else 1
-        current = name if outcome == Outcome.REBOUND else None
-        longest[name] = max(longest[name], run)
-        if current is None:
-            run = 0
-    return BoundaryImpacts(count, longest, sticks)
+#: The boundary impact kinds of the impact log and their names.
+BOUNDARY_NAMES = {ImpactKind.SURFACE_BOUNDARY: "surface", ImpactKind.BACK_BOUNDARY: "back"}
 
+
+def boundary_impacts(tr: Trajectory, start_time: float = -np.inf) -> BoundaryImpacts:
+    """Boundary impact statistics from the impact log, for impacts after ``start_time``
+    (tau). A run goes on from one impact to the next while the first rebounded and both
+    struck the same boundary."""
+    imp = tr.impacts
+    mask = np.isin(imp["kind"], list(BOUNDARY_NAMES)) & (imp["time"] >= start_time)
+    kind, outcome = imp["kind"][mask], imp["outcome"][mask]
+    ends = np.flatnonzero(np.r_[(outcome[:-1] != Outcome.REBOUND) | (kind[1:] != kind[:-1]), True][:kind.size])
+    lengths, run_kind = np.diff(np.r_[-1, ends]), kind[ends]
+    count, longest, sticks = {}, {}, {}
+    for code, name in BOUNDARY_NAMES.items():
+        here = kind == code
+        count[name] = int(np.count_nonzero(here))
+        sticks[name] = int(np.count_nonzero(here & (outcome == Outcome.STICK)))
+        longest[name] = int(lengths[run_kind == code].max(initial=0))
+    return BoundaryImpacts(count, longest, sticks)

@@ -19,10 +19,10 @@ from report_section_helpers import (
 from geardyn.analysis.lyapunov import compare_lyapunov
 from geardyn.dynamics.models import ImpactFreeModel, ImpactModel
 from geardyn.dynamics.simulate import simulate
+from geardyn.analysis.summary import summarize
 from geardyn.dynamics.steady_state import (
     boundary_impacts,
     detect_period,
-    motion_type,
     steady_state_cycles,
 )
 from geardyn.parameters.calibration import calibrate
@@ -59,9 +59,8 @@ def test_cases_rows_are_the_runs_of_the_paper_parameters(pair):
                                                                                                    rel=1e-12)
     # "both systems show" the paper's motion: the same period, or for chaos no period
     for i, (name, paper) in enumerate(zip(PUB["cases"]["names"], PUB["cases"]["motion"])):
-        found = [motion_type(tr, detect_period(tr.poincare[transient:])) for tr in
-                 (simulate(m, _case(i, e), periods=periods, transient=transient)
-                  for m in (ImpactModel(), ImpactFreeModel()))]
+        found = [summarize(m, simulate(m, _case(i, e), periods=periods, transient=transient)).motion
+                 for m in (ImpactModel(), ImpactFreeModel())]
         want = paper.split(" ")[0]
         agree = all(f.split(" ")[0] == want or (want == "chaos" and f.startswith("non-periodic")) for f in found)
         assert checks_of(s)[f"{name}: both systems show {paper}"] == agree, (name, found)

@@ -88,7 +88,8 @@ class GearMap:
         modes = np.array([initial_mode(x, a.backlash) for x in states[:, 0]], dtype=np.int64)
         status = np.zeros(len(states), dtype=np.int64)
         i = self.integration
-        K.advance(*a.model_numbers(), states, modes, periods, i.rtol, i.atol, i.max_steps, i.chatter_velocity, status)
+        K.advance(a.numbers, a.table, a.pulses, a.events, states, modes, periods, i.rtol, i.atol, i.max_steps,
+                  i.chatter_velocity, status)
         return int(status.max())
 
     def __call__(self, states: np.ndarray) -> int:

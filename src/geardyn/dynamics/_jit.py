@@ -2,14 +2,23 @@
 
 ``error_model="numpy"``: a float division by zero gives inf / nan (which the kernels
 test for) instead of a Python exception, so that divisions carry no extra branch.
+
+``kernel`` compiles without numba's reference-counting runtime (the ``_nrt`` target
+option): a function that takes arrays but allocates none needs no reference counts, and
+the atomic increments and decrements of the arrays passed through the integrator's
+helpers took about two thirds of its time (measured with perf, numba 0.68). A ``kernel``
+must not create arrays; ``jit`` functions may, and may call kernels.
 """
 
 import numba
 
 _OPTIONS = {"cache": True, "nogil": True, "error_model": "numpy"}
 
-#: Decorator for every kernel: compiled once and cached on disk, releases the GIL.
+#: Decorator for every compiled function that allocates: compiled once and cached on disk, releases the GIL.
 jit = numba.njit(**_OPTIONS)
 
+#: Decorator for the allocation-free integrator and its helpers.
+kernel = numba.njit(_nrt=False, **_OPTIONS)
+
 #: Decorator for the small helpers of a kernel: inlined into their callers.
-jit_inline = numba.njit(inline="always", **_OPTIONS)
+kernel_inline = numba.njit(inline="always", _nrt=False, **_OPTIONS)

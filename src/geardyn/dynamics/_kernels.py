@@ -5,40 +5,53 @@ method): the Runge-Kutta-Fehlberg 4(5) embedded pair, whose fourth-order solutio
 estimates the local error that controls the step while the fifth-order one is propagated
 (local extrapolation: fewer steps for the same accuracy); ``fixed_steps > 0`` runs the
 classical fourth-order RK4 with that many steps per period instead (convergence
-studies). Optionally the kernel also carries the tangent matrix of the variational equations
-(Mueller 1995) with saltation matrices at the state events (see ``_jacobian`` and the
-``tangent`` argument of :func:`integrate`). The kernel
+studies). Optionally the kernel also carries the tangent matrix of the variational
+equations (Mueller 1995) with saltation matrices at the state events. The kernel
 
-* lands exactly on every time event: the period boundaries (Poincare section), the
-  segment boundaries of the tabulated stiffness / load shares / friction factors, and
-  the start and end of every switching impact pulse;
+* lands exactly on every time event: the period boundaries (Poincare section), the piece
+  boundaries of the phase table, and the ends of every switching-pulse window;
 * locates every state event (x = +-D) by bracketing and bisection on the step's cubic
   Hermite interpolant to round-off, re-integrates to the event time and polishes with
   Newton steps, so that x sits on the boundary to round-off;
-* applies the boundary impact map there (rebound x' -> -e x' or entry x' -> e x') and
-  restarts the step;
-* ends chattering: a rebound slower than ``chatter_velocity`` makes the teeth stick
+* applies the state-event map there (a kink of the impact-free model, leaving contact, or
+  the boundary law's rebound / entry / stick) and restarts the step;
+* ends chattering: a rebound slower than the chatter velocity makes the teeth stick
   (enter contact with x' = 0); and returns a status instead of looping (step budget).
 
-State: x, v = x' and the contact mode (DISENGAGED, SURFACE, BACK of ``codes.Contact``). Only ``math``,
-``numpy`` and the integer codes are used here.
+Both models have one equation of motion here (``models`` builds their tables):
+
+    contact:   x'' = F + eps omega^2 cos(2 pi phase) - k_c f(x) - xi w_c x' -+ F P(phase)
+    backlash:  x'' = F + eps omega^2 cos(2 pi phase) - xi w_f x'
+
+with k_c, w_c, w_f and cos tabulated per sub-segment of the mesh phase, P the sum of the
+active switching pulses (+ on the tooth surface, - on the tooth back). The inputs come
+packed (``models.KernelArguments``): ``model`` = (kind, F, omega, xi, eps, D, e, chi,
+boundary law), ``table`` = (breaks, first, coef, length), the pulse rows and the time
+events; ``run`` = the run's settings, ``out`` = the output arrays, ``work`` = scratch
+arrays. State: x, v = x' and the contact mode (``codes.Contact``). The kernels allocate
+nothing, so that they compile without reference counting (``_jit.kernel``).
 """
 
 import math
 
 import numpy as np
 
-from geardyn.dynamics._jit import jit, jit_inline
-from geardyn.dynamics.codes import Contact, ImpactKind, ModelKind, Outcome, Status
+from geardyn.dynamics._jit import jit, kernel, kernel_inline
+from geardyn.dynamics.codes import BoundaryLaw, Contact, ImpactKind, ModelKind, Outcome, Status
 
 # the codes of geardyn.dynamics.codes as plain ints (compile-time constants for numba)
 OK, MAX_STEPS, DIVERGED, STEP_UNDERFLOW = (int(c) for c in Status)
 DISENGAGED, SURFACE, BACK = (int(c) for c in Contact)
 IMPACT_FREE = int(ModelKind.IMPACT_FREE)
+FORCE, PAPER, REBOUND_LAW, ABSORB = (int(c) for c in BoundaryLaw)
 REBOUND, ENTER, STICK, PULSE_IN_CONTACT, PULSE_DISENGAGED = (int(c) for c in Outcome)
 SURFACE_BOUNDARY, BACK_BOUNDARY = int(ImpactKind.SURFACE_BOUNDARY), int(ImpactKind.BACK_BOUNDARY)
+# the packed model numbers and the columns of a pulse row (models.PULSE_COLUMNS)
+M_KIND, M_LOAD, M_OMEGA, M_XI, M_ERROR, M_BACKLASH, M_RESTITUTION, M_HYSTERESIS, M_LAW = range(9)
+P_A, P_B, P_ORIGIN, P_WIDTH, P_PEAK, P_PAIR, P_KIND, P_STARTS = range(8)
 # indices of the counts array
 C_STEPS, C_REJECTED, C_LOG, C_MAX_RUN, C_STICKS, C_EVALS = 0, 1, 2, 3, 4, 5
+N_COUNTS = 6
 # indices of the events array (state events of the sampled periods) and of the sums array
 E_REBOUNDS, E_ENTRIES, E_STICKS, E_KINKS, E_LEAVES, E_GRAZING = range(6)
 N_EVENTS = 6
@@ -70,101 +83,211 @@ B1, B3, B4, B5, B6 = 16.0 / 135.0, 6656.0 / 12825.0, 28561.0 / 56430.0, -0.18, 2
 E1, E3, E4, E5, E6 = 1.0 / 360.0, -128.0 / 4275.0, -2197.0 / 75240.0, 0.02, 2.0 / 55.0
 
 
-@jit_inline
-def _cheb(coef, seg, f, n, u):
-    """Clenshaw evaluation at u in [-1, 1] of the first n terms of the Chebyshev series
-    coef[seg, f, :]."""
-    b1 = 0.0
-    b2 = 0.0
-    for k in range(n - 1, 0, -1):
-        b1, b2 = 2.0 * u * b1 - b2 + coef[seg, f, k], b1
-    return u * b1 - b2 + coef[seg, f, 0]
+# ---- the phase table and the forces ---------------------------------------------------
 
 
-@jit_inline
-def _segment_coordinate(phase, seg_a, seg_b):
-    """u in [-1, 1] of a mesh phase on the table segment [seg_a, seg_b] (clipped)."""
-    u = 2.0 * (phase - seg_a) / (seg_b - seg_a) - 1.0
-    return min(1.0, max(-1.0, u))
+@kernel_inline
+def _piece(table, events, j, t_start, period):
+    """The segment context of the time-event interval j: (t_start, period, piece start,
+    first sub-segment, sub-segments, sub-segments per unit phase)."""
+    breaks, first = table[0], table[1]
+    mid = 0.5 * (events[j] + events[j + 1])
+    p = 0
+    while p < breaks.size - 2 and mid >= breaks[p + 1]:
+        p += 1
+    count = first[p + 1] - first[p]
+    return t_start, period, breaks[p], first[p], count, count / (breaks[p + 1] - breaks[p])
 
 
-@jit_inline
-def _contact_weight(coef, length, seg, u):
-    """h_e L_e + h_l L_l: the two pairs' load shares weighted by their friction factors,
-    which multiply kbar f + xi x' in the impact model's meshing force."""
-    return (_cheb(coef, seg, 3, length[seg, 3], u) * _cheb(coef, seg, 1, length[seg, 1], u)
-            + _cheb(coef, seg, 4, length[seg, 4], u) * _cheb(coef, seg, 2, length[seg, 2], u))
+@kernel_inline
+def _locate(phase, seg):
+    """(sub-segment, u in [-1, 1]) of a mesh phase in the segment context ``seg``."""
+    _, _, a, first, count, density = seg
+    s = (phase - a) * density
+    j = min(max(int(s), 0), count - 1)
+    u = 2.0 * (s - j) - 1.0
+    return first + j, min(1.0, max(-1.0, u))
 
 
-@jit_inline
-def _pair_forces(t, x, v, mode, t_start, period, seg_a, seg_b, coef, length, seg, pulses, active,
-                 model, load, xi, backlash):
-    """Meshing forces (entering pair, leaving pair), dimensionless."""
-    phase = (t - t_start) / period
-    u = _segment_coordinate(phase, seg_a, seg_b)
-    kbar = _cheb(coef, seg, 0, length[seg, 0], u)
+@kernel_inline
+def _hot(table, sub, u):
+    """(k_c, w_c, w_f, cos(2 pi phase)) on sub-segment ``sub`` at u: Clenshaw's recurrence
+    of the four series at once (zero coefficients beyond a series' length change nothing)."""
+    coef, length = table[2], table[3]
+    u2 = 2.0 * u
+    b0 = b1 = b2 = b3 = 0.0
+    c0 = c1 = c2 = c3 = 0.0
+    for k in range(length[sub, 0] - 1, 0, -1):
+        b0, c0 = u2 * b0 - c0 + coef[sub, k, 0], b0
+        b1, c1 = u2 * b1 - c1 + coef[sub, k, 1], b1
+        b2, c2 = u2 * b2 - c2 + coef[sub, k, 2], b2
+        b3, c3 = u2 * b3 - c3 + coef[sub, k, 3], b3
+    return (u * b0 - c0 + coef[sub, 0, 0], u * b1 - c1 + coef[sub, 0, 1], u * b2 - c2 + coef[sub, 0, 2],
+            u * b3 - c3 + coef[sub, 0, 3])
+
+
+@kernel_inline
+def _series(table, sub, column, u):
+    """One column of the table on sub-segment ``sub`` at u."""
+    coef, length = table[2], table[3]
+    b, c = 0.0, 0.0
+    for k in range(length[sub, 1] - 1, 0, -1):
+        b, c = 2.0 * u * b - c + coef[sub, k, column], b
+    return u * b - c + coef[sub, 0, column]
+
+
+@kernel_inline
+def _pulse(phase, pulses, active, pair):
+    """The sum of the active switching pulses at ``phase`` (relative to F), of one pair
+    (0 entering, 1 leaving) or of both (pair < 0)."""
+    total = 0.0
+    for j in range(pulses.shape[0]):
+        if active[j] and (pair < 0 or pulses[j, P_PAIR] == pair):
+            local = (phase - pulses[j, P_ORIGIN]) / pulses[j, P_WIDTH]
+            if 0.0 <= local <= 1.0:
+                total += pulses[j, P_PEAK] * math.sin(math.pi * local)
+    return total
+
+
+@kernel_inline
+def _elastic(x, mode, backlash):
+    """(f(x), sign) of the contact mode: x -+ D and +-1 in contact, (0, 0) in the backlash."""
     if mode == SURFACE:
-        fx = x - backlash
-        sign = 1.0
-    elif mode == BACK:
-        fx = x + backlash
-        sign = -1.0
-    else:
-        fx = 0.0
-        sign = 0.0
-    if model == IMPACT_FREE:
-        return kbar * fx, 0.0
+        return x - backlash, 1.0
+    if mode == BACK:
+        return x + backlash, -1.0
+    return 0.0, 0.0
+
+
+@kernel_inline
+def _accel(t, x, v, mode, seg, model, table, pulses, active):
+    """x'' of the model in its contact mode."""
+    load, omega, xi, error, backlash = model[M_LOAD], model[M_OMEGA], model[M_XI], model[M_ERROR], model[M_BACKLASH]
+    phase = (t - seg[0]) / seg[1]
+    sub, u = _locate(phase, seg)
+    k_c, w_c, w_f, cosine = _hot(table, sub, u)
+    acc = load + error * omega * omega * cosine
+    if mode == DISENGAGED:
+        return acc - xi * w_f * v
+    fx, sign = _elastic(x, mode, backlash)
+    return acc - k_c * fx - xi * w_c * v - sign * load * _pulse(phase, pulses, active, -1)
+
+
+@kernel_inline
+def _pair_forces(t, x, v, mode, seg, model, table, pulses, active):
+    """The meshing forces of the entering and the leaving pair (0, 0 in the backlash)."""
     if mode == DISENGAGED:
         return 0.0, 0.0
-    elastic = kbar * fx + xi * v
-    f0 = _cheb(coef, seg, 3, length[seg, 3], u) * _cheb(coef, seg, 1, length[seg, 1], u) * elastic
-    f1 = _cheb(coef, seg, 4, length[seg, 4], u) * _cheb(coef, seg, 2, length[seg, 2], u) * elastic
-    for j in range(pulses.shape[0]):
-        if active[j]:
-            local = (phase - pulses[j, 0]) / pulses[j, 1]
-            if 0.0 <= local <= 1.0:
-                p = sign * load * pulses[j, 2] * math.sin(math.pi * local)
-                if pulses[j, 3] == 0.0:
-                    f0 += p
-                else:
-                    f1 += p
-    return f0, f1
+    load, xi = model[M_LOAD], model[M_XI]
+    phase = (t - seg[0]) / seg[1]
+    sub, u = _locate(phase, seg)
+    k_c, w_c, _, _ = _hot(table, sub, u)
+    fx, sign = _elastic(x, mode, model[M_BACKLASH])
+    f0 = (_series(table, sub, 4, u) * fx + xi * _series(table, sub, 5, u) * v
+          + sign * load * _pulse(phase, pulses, active, 0))
+    return f0, k_c * fx + xi * w_c * v + sign * load * _pulse(phase, pulses, active, -1) - f0
 
 
-@jit_inline
-def _accel(t, x, v, mode, t_start, period, seg_a, seg_b, coef, length, seg, pulses, active,
-           model, load, omega, xi, error, backlash, damp_free):
-    """x'' of the model in its current contact mode."""
-    excitation = load + error * omega * omega * math.cos(omega * t)
-    f0, f1 = _pair_forces(t, x, v, mode, t_start, period, seg_a, seg_b, coef, length, seg, pulses, active,
-                          model, load, xi, backlash)
-    acc = excitation - f0 - f1
-    if model == IMPACT_FREE or (mode == DISENGAGED and damp_free):
-        acc -= xi * v
-    return acc
+@kernel_inline
+def _jacobian(t, mode, seg, model, table):
+    """(kx, kv) = (dF/dx, dF/dv) of x'' = -F in ``mode`` at t: J = [[0, 1], [-kx, -kv]]."""
+    sub, u = _locate((t - seg[0]) / seg[1], seg)
+    k_c, w_c, w_f, _ = _hot(table, sub, u)
+    if mode == DISENGAGED:
+        return 0.0, model[M_XI] * w_f
+    return k_c, model[M_XI] * w_c
 
 
-@jit
-def _rk4(t, x, v, a0, h, mode, t_start, period, seg_a, seg_b, coef, length, seg, pulses, active,
-         model, load, omega, xi, error, backlash, damp_free):
+# ---- one step ---------------------------------------------------------------------------
+
+
+@kernel_inline
+def _y2(y, h, k1):
+    return y + h * A21 * k1
+
+
+@kernel_inline
+def _y3(y, h, k1, k2):
+    return y + h * (A31 * k1 + A32 * k2)
+
+
+@kernel_inline
+def _y4(y, h, k1, k2, k3):
+    return y + h * (A41 * k1 + A42 * k2 + A43 * k3)
+
+
+@kernel_inline
+def _y5(y, h, k1, k2, k3, k4):
+    return y + h * (A51 * k1 + A52 * k2 + A53 * k3 + A54 * k4)
+
+
+@kernel_inline
+def _y6(y, h, k1, k2, k3, k4, k5):
+    return y + h * (A61 * k1 + A62 * k2 + A63 * k3 + A64 * k4 + A65 * k5)
+
+
+@kernel_inline
+def _y_new(y, h, k1, k3, k4, k5, k6):
+    """The fifth-order solution of an RKF45 step."""
+    return y + h * (B1 * k1 + B3 * k3 + B4 * k4 + B5 * k5 + B6 * k6)
+
+
+@kernel_inline
+def _y_error(h, k1, k3, k4, k5, k6):
+    """The difference of the fifth- and fourth-order solutions of an RKF45 step."""
+    return h * (E1 * k1 + E3 * k3 + E4 * k4 + E5 * k5 + E6 * k6)
+
+
+@kernel_inline
+def _rkf45(t, x, v, a0, h, mode, seg, model, table, pulses, active):
+    """One Runge-Kutta-Fehlberg 4(5) step: the fifth-order solution (x, v), which is the
+    one propagated (local extrapolation), and its difference to the fourth-order one
+    (ex, ev), the error estimate of the step."""
+    k1x, k1v = v, a0
+    x2, v2 = _y2(x, h, k1x), _y2(v, h, k1v)
+    k2x, k2v = v2, _accel(t + C2 * h, x2, v2, mode, seg, model, table, pulses, active)
+    x3, v3 = _y3(x, h, k1x, k2x), _y3(v, h, k1v, k2v)
+    k3x, k3v = v3, _accel(t + C3 * h, x3, v3, mode, seg, model, table, pulses, active)
+    x4, v4 = _y4(x, h, k1x, k2x, k3x), _y4(v, h, k1v, k2v, k3v)
+    k4x, k4v = v4, _accel(t + C4 * h, x4, v4, mode, seg, model, table, pulses, active)
+    x5, v5 = _y5(x, h, k1x, k2x, k3x, k4x), _y5(v, h, k1v, k2v, k3v, k4v)
+    k5x, k5v = v5, _accel(t + C5 * h, x5, v5, mode, seg, model, table, pulses, active)
+    x6, v6 = _y6(x, h, k1x, k2x, k3x, k4x, k5x), _y6(v, h, k1v, k2v, k3v, k4v, k5v)
+    k6x, k6v = v6, _accel(t + C6 * h, x6, v6, mode, seg, model, table, pulses, active)
+    return (_y_new(x, h, k1x, k3x, k4x, k5x, k6x), _y_new(v, h, k1v, k3v, k4v, k5v, k6v),
+            _y_error(h, k1x, k3x, k4x, k5x, k6x), _y_error(h, k1v, k3v, k4v, k5v, k6v))
+
+
+@kernel_inline
+def _rk4(t, x, v, a0, h, mode, seg, model, table, pulses, active):
     """One classical RK4 step of size h from (x, v) with x'' = a0 at t; returns (x, v)."""
     k1x, k1v = v, a0
     x2, v2 = x + 0.5 * h * k1x, v + 0.5 * h * k1v
-    k2x = v2
-    k2v = _accel(t + 0.5 * h, x2, v2, mode, t_start, period, seg_a, seg_b, coef, length, seg, pulses, active,
-                 model, load, omega, xi, error, backlash, damp_free)
+    k2x, k2v = v2, _accel(t + 0.5 * h, x2, v2, mode, seg, model, table, pulses, active)
     x3, v3 = x + 0.5 * h * k2x, v + 0.5 * h * k2v
-    k3x = v3
-    k3v = _accel(t + 0.5 * h, x3, v3, mode, t_start, period, seg_a, seg_b, coef, length, seg, pulses, active,
-                 model, load, omega, xi, error, backlash, damp_free)
+    k3x, k3v = v3, _accel(t + 0.5 * h, x3, v3, mode, seg, model, table, pulses, active)
     x4, v4 = x + h * k3x, v + h * k3v
-    k4x = v4
-    k4v = _accel(t + h, x4, v4, mode, t_start, period, seg_a, seg_b, coef, length, seg, pulses, active,
-                 model, load, omega, xi, error, backlash, damp_free)
+    k4x, k4v = v4, _accel(t + h, x4, v4, mode, seg, model, table, pulses, active)
     return x + h * (k1x + 2.0 * k2x + 2.0 * k3x + k4x) / 6.0, v + h * (k1v + 2.0 * k2v + 2.0 * k3v + k4v) / 6.0
 
 
-@jit_inline
+@kernel_inline
+def _step(t, x, v, a0, h, mode, seg, model, table, pulses, active, run, counts):
+    """One step of the run's method: (x, v, error norm), the norm 0 for fixed RK4 steps."""
+    rtol, atol, fixed_steps = run[3], run[4], run[7]
+    if fixed_steps > 0:
+        x1, v1 = _rk4(t, x, v, a0, h, mode, seg, model, table, pulses, active)
+        counts[C_EVALS] += 3
+        return x1, v1, 0.0
+    x1, v1, ex, ev = _rkf45(t, x, v, a0, h, mode, seg, model, table, pulses, active)
+    counts[C_EVALS] += 5
+    return x1, v1, max(abs(ex) / (atol + rtol * max(abs(x1), abs(x))), abs(ev) / (atol + rtol * max(abs(v1), abs(v))))
+
+
+# ---- state events -----------------------------------------------------------------------
+
+
+@kernel_inline
 def _hermite(x0, v0, x1, v1, h, theta):
     """Cubic Hermite interpolant of x at t0 + theta h; returns (x, x')."""
     t2 = theta * theta
@@ -182,7 +305,7 @@ def _hermite(x0, v0, x1, v1, h, theta):
     return x, xd
 
 
-@jit_inline
+@kernel_inline
 def _outside(x, mode, backlash):
     """+1 / -1 when x has left the region of ``mode`` through +D / -D, else 0."""
     if mode == SURFACE:
@@ -196,7 +319,7 @@ def _outside(x, mode, backlash):
     return 0
 
 
-@jit
+@kernel
 def _first_exit(x0, v0, x1, v1, h, mode, backlash, probes):
     """theta in (0, 1] of the first exit of the Hermite arc from the mode's region, or -1."""
     prev = 0.0
@@ -223,9 +346,8 @@ def _first_exit(x0, v0, x1, v1, h, mode, backlash, probes):
     return hi
 
 
-@jit
-def _polish_crossing(t, x, v, boundary, mode, t_start, period, seg_a, seg_b, coef, length, seg, pulses, active,
-                     model, load, omega, xi, error, backlash, damp_free, counts):
+@kernel
+def _polish_crossing(t, x, v, boundary, mode, seg, model, table, pulses, active, counts):
     """Newton's method on g(t) = x(t) - boundary from the state (x, v) at t near the
     crossing, each iterate integrated by one RK4 step of size -g / v: at most
     ``NEWTON_STEPS`` steps, until |g| is round-off (``NEWTON_TOLERANCE`` relative to D).
@@ -235,102 +357,55 @@ def _polish_crossing(t, x, v, boundary, mode, t_start, period, seg_a, seg_b, coe
         if v == 0.0 or abs(g) <= NEWTON_TOLERANCE * max(1.0, abs(boundary)):
             break
         step = -g / v
-        a = _accel(t, x, v, mode, t_start, period, seg_a, seg_b, coef, length, seg, pulses, active,
-                   model, load, omega, xi, error, backlash, damp_free)
-        x, v = _rk4(t, x, v, a, step, mode, t_start, period, seg_a, seg_b, coef, length, seg, pulses, active,
-                    model, load, omega, xi, error, backlash, damp_free)
+        a = _accel(t, x, v, mode, seg, model, table, pulses, active)
+        x, v = _rk4(t, x, v, a, step, mode, seg, model, table, pulses, active)
         counts[C_EVALS] += 4
         t += step
     return t, v
 
 
-@jit_inline
-def _y2(y, h, k1):
-    return y + h * A21 * k1
+@kernel_inline
+def _crossing(t, x, v, a0, x1, v1, h, tb, mode, seg, model, table, pulses, active, counts):
+    """The first state event of the step [t, t + h] from (x, v) to (x1, v1), if any:
+    (theta > 0, its time, the boundary, x' there), else theta = -1 and the step's end."""
+    backlash = model[M_BACKLASH]
+    reach = 0.5 * h * (abs(v) + abs(v1))
+    theta = -1.0
+    if min(abs(x - backlash), abs(x + backlash), abs(x1 - backlash), abs(x1 + backlash)) <= reach \
+            or _outside(x1, mode, backlash) != 0:
+        theta = _first_exit(x, v, x1, v1, h, mode, backlash, PROBES)
+    if theta <= 0.0:
+        return -1.0, t + h, 0.0, v1
+    side = _outside(_hermite(x, v, x1, v1, h, theta)[0], mode, backlash)
+    boundary = -backlash if mode == BACK or (mode == DISENGAGED and side < 0) else backlash
+    # re-integrate to the event, then polish the crossing with Newton steps
+    dt = theta * h
+    xe, ve = _rk4(t, x, v, a0, dt, mode, seg, model, table, pulses, active)
+    counts[C_EVALS] += 3
+    t_new, ve = _polish_crossing(t + dt, xe, ve, boundary, mode, seg, model, table, pulses, active, counts)
+    return theta, min(max(t_new, t), tb), boundary, ve
 
 
-@jit_inline
-def _y3(y, h, k1, k2):
-    return y + h * (A31 * k1 + A32 * k2)
-
-
-@jit_inline
-def _y4(y, h, k1, k2, k3):
-    return y + h * (A41 * k1 + A42 * k2 + A43 * k3)
-
-
-@jit_inline
-def _y5(y, h, k1, k2, k3, k4):
-    return y + h * (A51 * k1 + A52 * k2 + A53 * k3 + A54 * k4)
-
-
-@jit_inline
-def _y6(y, h, k1, k2, k3, k4, k5):
-    return y + h * (A61 * k1 + A62 * k2 + A63 * k3 + A64 * k4 + A65 * k5)
-
-
-@jit_inline
-def _y_new(y, h, k1, k3, k4, k5, k6):
-    """The fifth-order solution of an RKF45 step."""
-    return y + h * (B1 * k1 + B3 * k3 + B4 * k4 + B5 * k5 + B6 * k6)
-
-
-@jit_inline
-def _y_error(h, k1, k3, k4, k5, k6):
-    """The difference of the fifth- and fourth-order solutions of an RKF45 step."""
-    return h * (E1 * k1 + E3 * k3 + E4 * k4 + E5 * k5 + E6 * k6)
-
-
-@jit
-def _rkf45(t, x, v, a0, h, mode, t_start, period, seg_a, seg_b, coef, length, seg, pulses, active,
-           model, load, omega, xi, error, backlash, damp_free):
-    """One Runge-Kutta-Fehlberg 4(5) step: the fifth-order solution (x, v), which is the
-    one propagated (local extrapolation), and its difference to the fourth-order one
-    (ex, ev), the error estimate of the step."""
-    k1x, k1v = v, a0
-    x2, v2 = _y2(x, h, k1x), _y2(v, h, k1v)
-    k2x = v2
-    k2v = _accel(t + C2 * h, x2, v2, mode, t_start, period, seg_a, seg_b, coef, length, seg, pulses, active,
-                 model, load, omega, xi, error, backlash, damp_free)
-    x3, v3 = _y3(x, h, k1x, k2x), _y3(v, h, k1v, k2v)
-    k3x = v3
-    k3v = _accel(t + C3 * h, x3, v3, mode, t_start, period, seg_a, seg_b, coef, length, seg, pulses, active,
-                 model, load, omega, xi, error, backlash, damp_free)
-    x4, v4 = _y4(x, h, k1x, k2x, k3x), _y4(v, h, k1v, k2v, k3v)
-    k4x = v4
-    k4v = _accel(t + C4 * h, x4, v4, mode, t_start, period, seg_a, seg_b, coef, length, seg, pulses,
-                 active, model, load, omega, xi, error, backlash, damp_free)
-    x5, v5 = _y5(x, h, k1x, k2x, k3x, k4x), _y5(v, h, k1v, k2v, k3v, k4v)
-    k5x = v5
-    k5v = _accel(t + C5 * h, x5, v5, mode, t_start, period, seg_a, seg_b, coef, length, seg, pulses, active,
-                 model, load, omega, xi, error, backlash, damp_free)
-    x6, v6 = _y6(x, h, k1x, k2x, k3x, k4x, k5x), _y6(v, h, k1v, k2v, k3v, k4v, k5v)
-    k6x = v6
-    k6v = _accel(t + C6 * h, x6, v6, mode, t_start, period, seg_a, seg_b, coef, length, seg, pulses, active,
-                 model, load, omega, xi, error, backlash, damp_free)
-    return (_y_new(x, h, k1x, k3x, k4x, k5x, k6x), _y_new(v, h, k1v, k3v, k4v, k5v, k6v),
-            _y_error(h, k1x, k3x, k4x, k5x, k6x), _y_error(h, k1v, k3v, k4v, k5v, k6v))
-
-
-@jit
-def _boundary_impact(t, v, boundary, t_start, period, seg_a, seg_b, coef, length, seg, load, omega, error,
-                     restitution, hysteresis, boundary_rule, chatter_velocity):
-    """The boundary impact rule at x = boundary reached with velocity v from disengagement.
-
-    Returns (new velocity, new mode, outcome, kind, F_max)."""
-    excitation = load + error * omega * omega * math.cos(omega * t)
-    u = _segment_coordinate((t - t_start) / period, seg_a, seg_b)
-    k_contact = _cheb(coef, seg, 0, length[seg, 0], u) * _contact_weight(coef, length, seg, u)
-    f_max = abs(v) * math.sqrt(max(k_contact, 0.0) * 3.0 / (3.0 + 2.0 * hysteresis))
+@kernel
+def _boundary_impact(v, boundary, k_c, pressing, model, chatter_velocity):
+    """The boundary law at x = boundary reached with velocity v from the backlash, with
+    the contact stiffness ``k_c`` and the force F_d = ``pressing`` that presses the teeth
+    together there. Returns (new velocity, new mode, outcome, kind, F_max)."""
+    restitution, hysteresis, law = model[M_RESTITUTION], model[M_HYSTERESIS], model[M_LAW]
+    f_max = abs(v) * math.sqrt(max(k_c, 0.0) * 3.0 / (3.0 + 2.0 * hysteresis))
     if boundary > 0:
-        contact, kind = SURFACE, SURFACE_BOUNDARY
-        rebound = f_max > excitation
+        contact, kind, against = SURFACE, SURFACE_BOUNDARY, pressing
     else:
-        contact, kind = BACK, BACK_BOUNDARY
-        rebound = (f_max < -excitation) if boundary_rule == 1 else (f_max > -excitation)
+        contact, kind, against = BACK, BACK_BOUNDARY, -pressing
+    if law == FORCE:
+        rebound = f_max > against
+    elif law == PAPER:              # the printed rows: x'+ = e x'- at +D; at -D a rebound when F_kmax < F_k
+        rebound = boundary < 0 and f_max < against
+    else:
+        rebound = law == REBOUND_LAW
     # below this rebound speed the flight height v^2 / (2 |F_d|) is lost in the rounding of x = D,
     # so a chattering sequence could not resolve its flights: it ends in contact
-    floor = math.sqrt(2.0 * abs(excitation) * ROUNDING_ULPS * EPSILON * max(1.0, abs(boundary)))
+    floor = math.sqrt(2.0 * abs(pressing) * ROUNDING_ULPS * EPSILON * max(1.0, abs(boundary)))
     if rebound and restitution * abs(v) > max(chatter_velocity, floor):
         return -restitution * v, DISENGAGED, REBOUND, kind, f_max
     if rebound:
@@ -338,20 +413,50 @@ def _boundary_impact(t, v, boundary, t_start, period, seg_a, seg_b, coef, length
     return restitution * v, contact, ENTER, kind, f_max
 
 
-@jit_inline
-def _jacobian(t, mode, t_start, period, seg_a, seg_b, coef, length, seg, model, xi, damp_free):
-    """(kx, kv) = (dF/dx, dF/dv) of x'' = -F in ``mode`` at t: J = [[0, 1], [-kx, -kv]]."""
-    u = _segment_coordinate((t - t_start) / period, seg_a, seg_b)
-    kbar = _cheb(coef, seg, 0, length[seg, 0], u)
-    if model == IMPACT_FREE:
-        return (0.0 if mode == DISENGAGED else kbar), xi
-    if mode == DISENGAGED:
-        return 0.0, (xi if damp_free else 0.0)
-    s = _contact_weight(coef, length, seg, u)
-    return kbar * s, xi * s
+@kernel_inline
+def _log_row(log, n_log, t, kind, v, force, outcome):
+    """Row n_log of the impact log, while it has room; returns the next row's number."""
+    if n_log < log.shape[0]:
+        log[n_log, 0] = t
+        log[n_log, 1] = kind
+        log[n_log, 2] = v
+        log[n_log, 3] = force
+        log[n_log, 4] = outcome
+    return n_log + 1
 
 
-@jit_inline
+@kernel_inline
+def _state_event(t, v, mode, boundary, seg, model, table, chatter_velocity, log, counts, run_length):
+    """The state-event map at x = boundary: a kink of f(x) (impact-free model) or leaving
+    contact change the mode only; a boundary impact applies the boundary law (logged).
+    Returns (v, mode, event index, velocity factor r, length of the run of consecutive
+    boundary impacts)."""
+    if model[M_KIND] == IMPACT_FREE or mode != DISENGAGED:
+        what = E_KINKS if model[M_KIND] == IMPACT_FREE else E_LEAVES
+        if mode == DISENGAGED:
+            return v, (SURFACE if boundary > 0 else BACK), what, 1.0, run_length
+        return v, DISENGAGED, what, 1.0, run_length
+    phase = (t - seg[0]) / seg[1]
+    sub, u = _locate(phase, seg)
+    k_c, _, _, cosine = _hot(table, sub, u)
+    pressing = model[M_LOAD] + model[M_ERROR] * model[M_OMEGA] * model[M_OMEGA] * cosine
+    v_new, mode_new, outcome, kind, f_max = _boundary_impact(v, boundary, k_c, pressing, model, chatter_velocity)
+    run_length += 1
+    counts[C_MAX_RUN] = max(counts[C_MAX_RUN], run_length)
+    if outcome == STICK:
+        counts[C_STICKS] += 1
+    counts[C_LOG] = _log_row(log, counts[C_LOG], t, kind, v, f_max, outcome)
+    if outcome == REBOUND:
+        return v_new, mode_new, E_REBOUNDS, -model[M_RESTITUTION], run_length
+    if outcome == ENTER:
+        return v_new, mode_new, E_ENTRIES, model[M_RESTITUTION], 0
+    return v_new, mode_new, E_STICKS, 0.0, 0
+
+
+# ---- the tangent ------------------------------------------------------------------------
+
+
+@kernel_inline
 def _tangent_rkf45(h, kx, kv, px, pv):
     """The RKF45 fifth-order step of d/dt (px, pv) = (pv, -kx_i px - kv_i pv) with the
     Jacobians kx, kv at the six stage times t + (0, C2, ..., C6) h."""
@@ -375,7 +480,7 @@ def _tangent_rkf45(h, kx, kv, px, pv):
     return _y_new(px, h, k1x, k3x, k4x, k5x, k6x), _y_new(pv, h, k1v, k3v, k4v, k5v, k6v)
 
 
-@jit_inline
+@kernel_inline
 def _tangent_rk4(h, kx0, kv0, kx1, kv1, kx2, kv2, px, pv):
     """One classical RK4 step of the tangent with the Jacobians at t, t + h/2, t + h."""
     k1x = pv
@@ -392,23 +497,30 @@ def _tangent_rk4(h, kx0, kv0, kx1, kv1, kx2, kv2, px, pv):
     return px + h * (k1x + 2.0 * k2x + 2.0 * k3x + k4x) / 6.0, pv + h * (k1v + 2.0 * k2v + 2.0 * k3v + k4v) / 6.0
 
 
-@jit
-def _time_events(breaks, pulses):
-    """The sorted phases in [0, 1] where a step must end: the table segment boundaries and
-    the start and end of every switching pulse."""
-    ev = np.empty(breaks.size + 2 * pulses.shape[0])
-    n_ev = 0
-    for i in range(breaks.size):
-        ev[n_ev] = breaks[i]
-        n_ev += 1
-    for j in range(pulses.shape[0]):
-        ev[n_ev] = pulses[j, 0]
-        ev[n_ev + 1] = min(1.0, pulses[j, 0] + pulses[j, 1])
-        n_ev += 2
-    return np.unique(ev[:n_ev])
+@kernel_inline
+def _tangent_step(t, dt, rk4, mode, seg, model, table, kx, kv, p11, p21, p12, p22):
+    """The tangent matrix carried over [t, t + dt] in ``mode`` by the step's method (RK4
+    for a fixed step or a step cut at a state event, else RKF45); returns the new matrix
+    and the integral of -trace J over the step."""
+    if rk4:
+        kx0, kv0 = _jacobian(t, mode, seg, model, table)
+        kx1, kv1 = _jacobian(t + 0.5 * dt, mode, seg, model, table)
+        kx2, kv2 = _jacobian(t + dt, mode, seg, model, table)
+        p11, p21 = _tangent_rk4(dt, kx0, kv0, kx1, kv1, kx2, kv2, p11, p21)
+        p12, p22 = _tangent_rk4(dt, kx0, kv0, kx1, kv1, kx2, kv2, p12, p22)
+        return p11, p21, p12, p22, dt * (kv0 + 4.0 * kv1 + kv2) / 6.0
+    stage = (0.0, C2, C3, C4, C5, C6)
+    weight = (B1, 0.0, B3, B4, B5, B6)        # the fifth-order weights: the quadrature of trace J
+    quad = 0.0
+    for i in range(6):
+        kx[i], kv[i] = _jacobian(t + stage[i] * dt, mode, seg, model, table)
+        quad += weight[i] * kv[i]
+    p11, p21 = _tangent_rkf45(dt, kx, kv, p11, p21)
+    p12, p22 = _tangent_rkf45(dt, kx, kv, p12, p22)
+    return p11, p21, p12, p22, dt * quad
 
 
-@jit_inline
+@kernel_inline
 def _saltation(p11, p21, p12, p22, r, c):
     """The tangent matrix after a state event: S P with the saltation matrix
     S = [[r, 0], [c, r]], r the velocity factor of the event and c = (a+ - r a-) / v-
@@ -416,7 +528,7 @@ def _saltation(p11, p21, p12, p22, r, c):
     return r * p11, c * p11 + r * p21, r * p12, c * p12 + r * p22
 
 
-@jit_inline
+@kernel_inline
 def _qr(p11, p21, p12, p22, r11, singular):
     """P = Q R at a period end, Gram-Schmidt on the first column and R22 = det / R11 (exact
     in 2-D): (ln R11, ln |R22| (-inf when a stick made P singular: after it the columns are
@@ -428,13 +540,17 @@ def _qr(p11, p21, p12, p22, r11, singular):
     return math.log(r11), log_r22, q1x, q1y, -sgn * q1y, sgn * q1x
 
 
-@jit_inline
-def _write_samples(t, t_new, x, v, x1, v1, mode, t_start, period, seg_a, seg_b, coef, length, seg, pulses, active,
-                   model, load, xi, backlash, samples_per_period, next_sample, n_samples,
-                   out_t, out_y, out_mode, out_force):
+# ---- sampling and the time events ---------------------------------------------------------
+
+
+@kernel_inline
+def _write_samples(t, t_new, x, v, x1, v1, mode, seg, model, table, pulses, active, samples_per_period,
+                   next_sample, n_samples, out):
     """The samples of the period that fall in the step [t, t_new] from (x, v) to (x1, v1),
     on its cubic Hermite interpolant, with the pair forces there; returns the counts
     (samples written, next sample of the period)."""
+    out_t, out_y, out_mode, out_force = out[0], out[1], out[2], out[3]
+    t_start, period = seg[0], seg[1]
     while next_sample < samples_per_period:
         ts = t_start + next_sample * period / samples_per_period
         if ts > t_new:
@@ -443,8 +559,7 @@ def _write_samples(t, t_new, x, v, x1, v1, mode, t_start, period, seg_a, seg_b, 
             xs, vs = x1, v1
             if t_new > t:
                 xs, vs = _hermite(x, v, x1, v1, t_new - t, (ts - t) / (t_new - t))
-            f0, f1 = _pair_forces(ts, xs, vs, mode, t_start, period, seg_a, seg_b, coef, length,
-                                  seg, pulses, active, model, load, xi, backlash)
+            f0, f1 = _pair_forces(ts, xs, vs, mode, seg, model, table, pulses, active)
             out_t[n_samples] = ts
             out_y[n_samples, 0] = xs
             out_y[n_samples, 1] = vs
@@ -456,45 +571,53 @@ def _write_samples(t, t_new, x, v, x1, v1, mode, t_start, period, seg_a, seg_b, 
     return n_samples, next_sample
 
 
-@jit
-def integrate(model, load, omega, xi, error, backlash, restitution, hysteresis, boundary_rule,
-              damp_free, breaks, coef, length, pulses, x0, v0, mode0, periods, transient, samples_per_period,
-              rtol, atol, max_steps, chatter_velocity, fixed_steps, restart, tangent,
-              out_t, out_y, out_mode, out_force, poincare, poincare_mode, log, counts, events, growth, sums):
-    """Integrate ``periods`` mesh periods from (x0, v0, mode0) at tau = 0.
+@kernel_inline
+def _enter_interval(events, j, pulses, active, ta, v, mode, load, log, counts):
+    """Mark the pulses whose window holds the time-event interval j, and log those that
+    start at its beginning (time ``ta``) with the state's velocity and mode."""
+    mid = 0.5 * (events[j] + events[j + 1])
+    for p in range(pulses.shape[0]):
+        active[p] = pulses[p, P_A] <= mid <= pulses[p, P_B]
+        if active[p] and pulses[p, P_STARTS] > 0.0 and abs(pulses[p, P_A] - events[j]) < 1e-15:
+            counts[C_LOG] = _log_row(log, counts[C_LOG], ta, pulses[p, P_KIND], v, load * pulses[p, P_PEAK],
+                                     PULSE_DISENGAGED if mode == DISENGAGED else PULSE_IN_CONTACT)
 
-    Samples (``samples_per_period`` per period, after ``transient`` periods) go to out_t,
-    out_y (n, 2), out_mode, out_force (n, 2); the state at every period start to
-    poincare (periods + 1, 2) and poincare_mode; impacts to log (rows: tau, kind, v_in,
-    force, outcome) while it has room; counters to counts, and the state events of the
-    sampled periods (rebounds, entries, sticks, kinks, exits from contact, grazing) to
-    events. ``restart``: every sampled period restarts at tau = 0 with a fresh step (as
-    ``advance`` period by period). ``tangent``: over the sampled periods also the tangent
-    matrix (variational equations, saltation matrices at the state events, QR at every
-    period end: growth (periods - transient, 2) receives ln R11, ln |R22|; sums the
-    integral of trace J and the sum of ln |r|). Returns (status, samples, sampled
-    periods completed).
+
+# ---- the integrator ---------------------------------------------------------------------------
+
+
+@kernel
+def integrate(model, table, pulses, events, state, run, out, work):
+    """Integrate ``periods`` mesh periods from ``state`` = (x0, v0, mode0) at tau = 0.
+
+    ``run`` = (periods, transient, samples_per_period, rtol, atol, max_steps,
+    chatter_velocity, fixed_steps, restart, tangent). Samples (``samples_per_period`` per
+    period, after ``transient`` periods) go to ``out`` = (out_t, out_y (n, 2), out_mode,
+    out_force (n, 2), poincare (periods + 1, 2), poincare_mode, log, counts, events,
+    growth, sums): the state at every period start to poincare and poincare_mode; impacts
+    to log (rows: tau, kind, v_in, force, outcome) while it has room; counters to counts,
+    and the state events of the sampled periods (rebounds, entries, sticks, kinks, exits
+    from contact, grazing) to events. ``restart``: every sampled period restarts at tau = 0
+    with a fresh step (as ``advance`` period by period). ``tangent``: over the sampled
+    periods also the tangent matrix (variational equations, saltation matrices at the
+    state events, QR at every period end: growth (periods - transient, 2) receives ln R11,
+    ln |R22|; sums the integral of trace J and the sum of ln |r|). ``work`` = (active
+    (pulses,) bool, kx (6,), kv (6,)). Returns (status, samples, sampled periods completed).
     """
+    periods, transient, samples_per_period, _, _, max_steps, chatter_velocity, fixed_steps, restart, tangent = run
+    _, _, _, _, poincare, poincare_mode, log, counts, event_counts, growth, sums = out
+    active, kx, kv = work
+    omega, backlash = model[M_OMEGA], model[M_BACKLASH]
     period = 2.0 * math.pi / omega
-    n_seg = breaks.size - 1
-    ev = _time_events(breaks, pulses)
-    active = np.zeros(pulses.shape[0], dtype=np.bool_)
-    kx = np.empty(6)
-    kv = np.empty(6)
-    stage = np.array([0.0, C2, C3, C4, C5, C6])
-    # the fifth-order weights (the quadrature of trace J on a step)
-    weight = np.array([B1, 0.0, B3, B4, B5, B6])
+    first_step = period / (fixed_steps if fixed_steps > 0 else FIRST_STEPS)
     # tangent matrix [[p11, p12], [p21, p22]] (columns: the two tangent vectors)
     p11, p21, p12, p22 = 1.0, 0.0, 0.0, 1.0
     singular = False            # a stick (det S = 0) in the current period
     done = 0
-
-    x, v, mode = x0, v0, mode0
-    h = period / (fixed_steps if fixed_steps > 0 else FIRST_STEPS)
-    h_min = H_MIN * period
+    x, v, mode = state
+    h = first_step
     n_samples = 0
-    n_log = 0
-    run = 0
+    run_length = 0
     stalls = 0
     poincare[0, 0] = x
     poincare[0, 1] = v
@@ -502,35 +625,20 @@ def integrate(model, load, omega, xi, error, backlash, restitution, hysteresis, 
     status = OK
     for k in range(periods):
         sampled = k >= transient
+        t_start = k * period
         if sampled and restart:
             t_start = 0.0
-            h = period / (fixed_steps if fixed_steps > 0 else FIRST_STEPS)
-        else:
-            t_start = k * period
+            h = first_step
         next_sample = 0
-        for j in range(ev.size - 1):
-            ta = t_start + ev[j] * period
-            tb = t_start + ev[j + 1] * period
+        for j in range(events.size - 1):
+            ta = t_start + events[j] * period
+            tb = t_start + events[j + 1] * period
             if tb - ta <= 1e-15 * period:
                 continue
-            mid = 0.5 * (ev[j] + ev[j + 1])
-            seg = 0
-            while seg < n_seg - 1 and mid >= breaks[seg + 1]:
-                seg += 1
-            seg_a, seg_b = breaks[seg], breaks[seg + 1]
-            for p in range(pulses.shape[0]):
-                active[p] = pulses[p, 0] <= mid <= pulses[p, 0] + pulses[p, 1]
-                if active[p] and abs(pulses[p, 0] - ev[j]) < 1e-15:
-                    if n_log < log.shape[0]:
-                        log[n_log, 0] = ta
-                        log[n_log, 1] = pulses[p, 4]
-                        log[n_log, 2] = v
-                        log[n_log, 3] = load * pulses[p, 2]
-                        log[n_log, 4] = PULSE_DISENGAGED if mode == DISENGAGED else PULSE_IN_CONTACT
-                    n_log += 1
+            seg = _piece(table, events, j, t_start, period)
+            _enter_interval(events, j, pulses, active, ta, v, mode, model[M_LOAD], log, counts)
             t = ta
-            a0 = _accel(t, x, v, mode, t_start, period, seg_a, seg_b, coef, length, seg, pulses, active,
-                        model, load, omega, xi, error, backlash, damp_free)
+            a0 = _accel(t, x, v, mode, seg, model, table, pulses, active)
             counts[C_EVALS] += 1
             while t < tb:
                 if counts[C_STEPS] + counts[C_REJECTED] >= max_steps:
@@ -540,135 +648,51 @@ def integrate(model, load, omega, xi, error, backlash, restitution, hysteresis, 
                 truncated = t + hs >= tb - 1e-12 * period
                 if truncated:
                     hs = tb - t
-                if fixed_steps > 0:
-                    x1, v1 = _rk4(t, x, v, a0, hs, mode, t_start, period, seg_a, seg_b, coef, length, seg,
-                                  pulses, active, model, load, omega, xi, error, backlash, damp_free)
-                    counts[C_EVALS] += 3
-                    err = 0.0
-                else:
-                    x1, v1, ex, evv = _rkf45(t, x, v, a0, hs, mode, t_start, period, seg_a, seg_b, coef, length,
-                                             seg, pulses, active, model, load, omega, xi, error, backlash, damp_free)
-                    counts[C_EVALS] += 5
-                    err = max(abs(ex) / (atol + rtol * max(abs(x1), abs(x))),
-                              abs(evv) / (atol + rtol * max(abs(v1), abs(v))))
+                x1, v1, err = _step(t, x, v, a0, hs, mode, seg, model, table, pulses, active, run, counts)
                 if not (err == err) or abs(x1) > DIVERGED_X:
                     status = DIVERGED
                     break
                 if err > 1.0:
                     counts[C_REJECTED] += 1
                     h = hs * max(SHRINK_MIN, SAFETY * err ** ORDER_EXPONENT)
-                    if h < h_min:
+                    if h < H_MIN * period:
                         status = STEP_UNDERFLOW
                         break
                     continue
-                a1 = _accel(t + hs, x1, v1, mode, t_start, period, seg_a, seg_b, coef, length, seg, pulses, active,
-                            model, load, omega, xi, error, backlash, damp_free)
-                counts[C_EVALS] += 1
-                theta = -1.0
-                reach = 0.5 * hs * (abs(v) + abs(v1))
-                if min(abs(x - backlash), abs(x + backlash), abs(x1 - backlash), abs(x1 + backlash)) <= reach \
-                        or _outside(x1, mode, backlash) != 0:
-                    theta = _first_exit(x, v, x1, v1, hs, mode, backlash, PROBES)
-                t_new = t + hs
-                boundary = backlash
+                theta, t_new, boundary, v_event = _crossing(t, x, v, a0, x1, v1, hs, tb, mode, seg, model, table,
+                                                            pulses, active, counts)
                 if theta > 0.0:
-                    # re-integrate to the event, then polish the crossing with Newton steps
-                    side = _outside(_hermite(x, v, x1, v1, hs, theta)[0], mode, backlash)
-                    if mode == BACK or (mode == DISENGAGED and side < 0):
-                        boundary = -backlash
-                    dt = theta * hs
-                    xe, ve = _rk4(t, x, v, a0, dt, mode, t_start, period, seg_a, seg_b, coef, length, seg,
-                                  pulses, active, model, load, omega, xi, error, backlash, damp_free)
-                    counts[C_EVALS] += 3
-                    t_new, ve = _polish_crossing(t + dt, xe, ve, boundary, mode, t_start, period, seg_a, seg_b,
-                                                 coef, length, seg, pulses, active, model, load, omega, xi,
-                                                 error, backlash, damp_free, counts)
-                    t_new = min(max(t_new, t), tb)
-                    x1, v1 = boundary, ve
-                    a1 = _accel(t_new, x1, v1, mode, t_start, period, seg_a, seg_b, coef, length, seg, pulses,
-                                active, model, load, omega, xi, error, backlash, damp_free)
-                    counts[C_EVALS] += 1
-                # the tangent over [t, t_new] (in the old mode)
+                    x1, v1 = boundary, v_event
+                a1 = _accel(t_new, x1, v1, mode, seg, model, table, pulses, active)
+                counts[C_EVALS] += 1
                 if tangent and sampled and t_new > t:
-                    dtt = t_new - t
-                    if theta > 0.0 or fixed_steps > 0:
-                        kx0, kv0 = _jacobian(t, mode, t_start, period, seg_a, seg_b, coef, length, seg, model,
-                                             xi, damp_free)
-                        kx1, kv1 = _jacobian(t + 0.5 * dtt, mode, t_start, period, seg_a, seg_b, coef, length,
-                                             seg, model, xi, damp_free)
-                        kx2, kv2 = _jacobian(t + dtt, mode, t_start, period, seg_a, seg_b, coef, length, seg,
-                                             model, xi, damp_free)
-                        p11, p21 = _tangent_rk4(dtt, kx0, kv0, kx1, kv1, kx2, kv2, p11, p21)
-                        p12, p22 = _tangent_rk4(dtt, kx0, kv0, kx1, kv1, kx2, kv2, p12, p22)
-                        sums[S_TRACE] -= dtt * (kv0 + 4.0 * kv1 + kv2) / 6.0
-                    else:
-                        quad = 0.0
-                        for i in range(6):
-                            kx[i], kv[i] = _jacobian(t + stage[i] * dtt, mode, t_start, period, seg_a, seg_b,
-                                                     coef, length, seg, model, xi, damp_free)
-                            quad += weight[i] * kv[i]
-                        p11, p21 = _tangent_rkf45(dtt, kx, kv, p11, p21)
-                        p12, p22 = _tangent_rkf45(dtt, kx, kv, p12, p22)
-                        sums[S_TRACE] -= dtt * quad
+                    p11, p21, p12, p22, minus_trace = _tangent_step(t, t_new - t, theta > 0.0 or fixed_steps > 0,
+                                                                    mode, seg, model, table, kx, kv,
+                                                                    p11, p21, p12, p22)
+                    sums[S_TRACE] -= minus_trace
                     if not (abs(p11) + abs(p21) + abs(p12) + abs(p22) < DIVERGED_TANGENT):
                         status = DIVERGED
                         break
                 if sampled:
-                    n_samples, next_sample = _write_samples(
-                        t, t_new, x, v, x1, v1, mode, t_start, period, seg_a, seg_b, coef, length, seg, pulses,
-                        active, model, load, xi, backlash, samples_per_period, next_sample, n_samples,
-                        out_t, out_y, out_mode, out_force)
+                    n_samples, next_sample = _write_samples(t, t_new, x, v, x1, v1, mode, seg, model, table,
+                                                            pulses, active, samples_per_period, next_sample,
+                                                            n_samples, out)
                 counts[C_STEPS] += 1
-                if t_new - t <= 1e-15 * period:
-                    stalls += 1
-                    if stalls > STALLS:
-                        status = STEP_UNDERFLOW
-                        break
-                else:
-                    stalls = 0
-                t = t_new
-                x, v, a0 = x1, v1, a1
+                stalls = stalls + 1 if t_new - t <= 1e-15 * period else 0
+                if stalls > STALLS:
+                    status = STEP_UNDERFLOW
+                    break
+                t, x, v, a0 = t_new, x1, v1, a1
                 if theta > 0.0:
                     v_minus, a_minus = v, a0
-                    if model == IMPACT_FREE or mode != DISENGAGED:
-                        # a kink of f(x), or leaving contact: no state reset
-                        what = E_KINKS if model == IMPACT_FREE else E_LEAVES
-                        r = 1.0
-                        if mode == DISENGAGED:
-                            mode = SURFACE if boundary > 0 else BACK
-                        else:
-                            mode = DISENGAGED
-                    else:
-                        v_in = v
-                        v, mode, outcome, kind, f_max = _boundary_impact(
-                            t, v, boundary, t_start, period, seg_a, seg_b, coef, length, seg, load, omega, error,
-                            restitution, hysteresis, boundary_rule, chatter_velocity)
-                        if outcome == REBOUND:
-                            what, r = E_REBOUNDS, -restitution
-                        elif outcome == ENTER:
-                            what, r = E_ENTRIES, restitution
-                        else:
-                            what, r = E_STICKS, 0.0
-                        run += 1
-                        counts[C_MAX_RUN] = max(counts[C_MAX_RUN], run)
-                        if outcome == STICK:
-                            counts[C_STICKS] += 1
-                        if outcome != REBOUND:
-                            run = 0
-                        if n_log < log.shape[0]:
-                            log[n_log, 0] = t
-                            log[n_log, 1] = kind
-                            log[n_log, 2] = v_in
-                            log[n_log, 3] = f_max
-                            log[n_log, 4] = outcome
-                        n_log += 1
-                    a0 = _accel(t, x, v, mode, t_start, period, seg_a, seg_b, coef, length, seg, pulses, active,
-                                model, load, omega, xi, error, backlash, damp_free)
+                    v, mode, what, r, run_length = _state_event(t, v, mode, boundary, seg, model, table,
+                                                                chatter_velocity, log, counts, run_length)
+                    a0 = _accel(t, x, v, mode, seg, model, table, pulses, active)
                     counts[C_EVALS] += 1
                     if sampled:
-                        events[what] += 1
+                        event_counts[what] += 1
                         if v_minus == 0.0:
-                            events[E_GRAZING] += 1
+                            event_counts[E_GRAZING] += 1
                         elif tangent:
                             p11, p21, p12, p22 = _saltation(p11, p21, p12, p22, r, (a0 - r * a_minus) / v_minus)
                             if r != 0.0:
@@ -677,7 +701,7 @@ def integrate(model, load, omega, xi, error, backlash, restitution, hysteresis, 
                                 sums[S_LOG_RESET] = -math.inf
                                 singular = True
                 elif fixed_steps > 0:
-                    h = period / fixed_steps
+                    h = first_step
                 elif not truncated:
                     h = hs * min(GROW_MAX, SAFETY * max(err, ERROR_FLOOR) ** ORDER_EXPONENT)
             if status != OK:
@@ -696,35 +720,23 @@ def integrate(model, load, omega, xi, error, backlash, restitution, hysteresis, 
             growth[done, 0], growth[done, 1], p11, p21, p12, p22 = _qr(p11, p21, p12, p22, r11, singular)
             singular = False
             done += 1
-    counts[C_LOG] = n_log
     return status, n_samples, done
 
 
 @jit
-def advance(model, load, omega, xi, error, backlash, restitution, hysteresis, boundary_rule,
-            damp_free, breaks, coef, length, pulses, states, modes, periods, rtol, atol, max_steps,
-            chatter_velocity, status):
+def advance(model, table, pulses, events, states, modes, periods, rtol, atol, max_steps, chatter_velocity, status):
     """Advance each state (x, v) of ``states`` (m, 2) with contact mode ``modes`` by
     ``periods`` mesh periods in place (everything in the models is periodic with the mesh
     period, so a state at a period start may restart at tau = 0); per-state status."""
-    out_t = np.empty(0)
-    out_y = np.empty((0, 2))
-    out_mode = np.empty(0, dtype=np.int64)
-    out_force = np.empty((0, 2))
-    poincare = np.empty((periods + 1, 2))
-    poincare_mode = np.empty(periods + 1, dtype=np.int64)
-    log = np.empty((0, 5))
-    counts = np.zeros(6, dtype=np.int64)
-    events = np.zeros(N_EVENTS, dtype=np.int64)
-    growth = np.empty((0, 2))
-    sums = np.zeros(2)
+    out = (np.empty(0), np.empty((0, 2)), np.empty(0, dtype=np.int64), np.empty((0, 2)),
+           np.empty((periods + 1, 2)), np.empty(periods + 1, dtype=np.int64), np.empty((0, 5)),
+           np.zeros(N_COUNTS, dtype=np.int64), np.zeros(N_EVENTS, dtype=np.int64), np.empty((0, 2)), np.zeros(2))
+    work = (np.zeros(pulses.shape[0], dtype=np.bool_), np.empty(6), np.empty(6))
+    run = (periods, periods, 1, rtol, atol, max_steps, chatter_velocity, 0, False, False)
+    poincare, poincare_mode, counts = out[4], out[5], out[7]
     for i in range(states.shape[0]):
         counts[:] = 0
-        st, _, _ = integrate(model, load, omega, xi, error, backlash, restitution, hysteresis, boundary_rule,
-                             damp_free, breaks, coef, length, pulses, states[i, 0], states[i, 1], modes[i], periods,
-                             periods, 1, rtol, atol, max_steps, chatter_velocity, 0, False, False,
-                             out_t, out_y, out_mode, out_force, poincare, poincare_mode, log, counts, events,
-                             growth, sums)
+        st, _, _ = integrate(model, table, pulses, events, (states[i, 0], states[i, 1], modes[i]), run, out, work)
         states[i, 0] = poincare[periods, 0]
         states[i, 1] = poincare[periods, 1]
         modes[i] = poincare_mode[periods]

@@ -56,21 +56,18 @@ def run_kernel(args: KernelArguments, x0: tuple[float, float], periods: int, tra
     tangent matrix over the sampled periods when ``tangent``."""
     total = transient + periods
     n = periods * samples_per_period
-    out_t, out_y = np.empty(n), np.empty((n, 2))
-    out_mode, out_force = np.empty(n, dtype=np.int64), np.empty((n, 2))
-    poincare = np.full((total + 1, 2), np.nan)
-    poincare_mode = np.zeros(total + 1, dtype=np.int64)
-    log = np.empty((log_capacity, 5))
-    counts = np.zeros(6, dtype=np.int64)
-    events = np.zeros(K.N_EVENTS, dtype=np.int64)
-    growth = np.empty((periods if tangent else 0, 2))
-    sums = np.zeros(2)
+    out = (np.empty(n), np.empty((n, 2)), np.empty(n, dtype=np.int64), np.empty((n, 2)),
+           np.full((total + 1, 2), np.nan), np.zeros(total + 1, dtype=np.int64), np.empty((log_capacity, 5)),
+           np.zeros(K.N_COUNTS, dtype=np.int64), np.zeros(K.N_EVENTS, dtype=np.int64),
+           np.empty((periods if tangent else 0, 2)), np.zeros(2))
+    work = (np.zeros(args.pulses.shape[0], dtype=np.bool_), np.empty(6), np.empty(6))
+    i = integration
+    settings = (total, transient, samples_per_period, i.rtol, i.atol, i.max_steps, i.chatter_velocity, i.fixed_steps,
+                bool(restart), bool(tangent))
     x, v = x0
-    status, samples, done = K.integrate(
-        *args.model_numbers(), x, v, initial_mode(x, args.backlash), total, transient, samples_per_period,
-        integration.rtol, integration.atol, integration.max_steps, integration.chatter_velocity,
-        integration.fixed_steps, bool(restart), bool(tangent),
-        out_t, out_y, out_mode, out_force, poincare, poincare_mode, log, counts, events, growth, sums)
+    status, samples, done = K.integrate(args.numbers, args.table, args.pulses, args.events,
+                                        (x, v, initial_mode(x, args.backlash)), settings, out, work)
+    out_t, out_y, out_mode, out_force, poincare, poincare_mode, log, counts, events, growth, sums = out
     logged = min(int(counts[K.C_LOG]), log_capacity)
     return KernelRun(status=int(status), time=out_t[:samples], y=out_y[:samples], mode=out_mode[:samples],
                      force=out_force[:samples], poincare=poincare, poincare_mode=poincare_mode, log=log[:logged],

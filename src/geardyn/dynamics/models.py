@@ -1,40 +1,41 @@
-"""The two dimensionless models of paper 4.1, as kernel arguments.
+"""The two dimensionless models of paper 4.1, as kernel arguments (docs/model.md 7).
 
 Impact-free model (Kahraman & Singh 1990):
 
     x'' + xi x' + kbar(tau) f(x) = F + eps omega^2 cos(omega tau),
     f(x) = x - D (x > D),  0 (|x| <= D),  x + D (x < -D).
 
-Model with tooth meshing impacts (our reading of the paper's F_c1, F_c2; docs/model.md):
+Model with tooth meshing impacts (our reading of the paper's F_c1, F_c2), in tooth surface
+or tooth back contact
 
-    x'' + sum_c h_c(tau) L_c(tau) [kbar(tau) f(x) + xi x'] + sum_p P_p(tau) = F + eps omega^2 cos(omega tau)
+    x'' + k_c(tau) f(x) + xi w_c(tau) x' +- F sum_p P_p(tau) = F + eps omega^2 cos(omega tau),
 
-in tooth surface or tooth back contact, with the load shares L_c and friction factors h_c
-of the two pairs, and the tooth switching impact pulses P_p (half-sines at mesh-in, A, C
-and mesh-out whose peak, relative to F, and width, relative to the mesh period, come
-from the energy method of section 3 at a reference operating point; + on the tooth
-surface, - on the tooth back). In disengagement x'' + xi x' = F + eps omega^2 cos(omega tau)
-(the paper's F_c keep the term xi x' where f(x) = 0; ``damping_in_backlash=False`` drops it). At x = +D reached from disengagement the
-boundary impact rule applies: the boundary maximum impact force F_max (energy method
-with the contact stiffness sum_c h_c L_c kbar, n = 1, the hysteresis factor chi(e)),
-F_max = v sqrt(k_c 3 / (3 + 2 chi)), is compared with the force that presses the teeth
-together, F_d = F + eps omega^2 cos(omega tau): F_max > F_d rebounds (x' -> -e x', stays
-disengaged), otherwise the teeth enter meshing with x' -> e x'. At x = -D the mirror rule
-with F_k = -F_d (``BoundaryRule.SYMMETRIC``), or the paper's printed inequality
-(rebound when F_kmax < F_k, ``BoundaryRule.PAPER``).
+k_c = kbar sum_c h_c L_c with the load shares L_c and friction factors h_c of the two
+pairs, w_c the damping weight of the :class:`~geardyn.dynamics.codes.DampingRule`, P_p the
+switching impact pulses (half-sines at mesh-in, A, C and mesh-out whose peak, relative to
+F, and duration come from the energy method of section 3 at a reference operating point;
++ on the tooth surface, - on the tooth back; their width in mesh periods by the
+:class:`~geardyn.dynamics.codes.PulseTime`); in the backlash x'' + xi w_f x' = F + eps
+omega^2 cos(omega tau). At x = +-D reached from the backlash the
+:class:`~geardyn.dynamics.codes.BoundaryLaw` decides between rebound and entry, with the
+boundary maximum impact force F_max = |v| sqrt(k_c 3 / (3 + 2 chi(e))) (energy method,
+n = 1, the hysteresis factor chi of the boundary restitution e). Both models reach the
+kernel in one form: a table of the columns k_c, w_c, w_f, cos(2 pi phase) (and the
+entering pair's parts) and a list of pulse rows.
 """
 
 from __future__ import annotations
 
 import enum
 import math
-from dataclasses import dataclass, field, fields
+from dataclasses import dataclass, field
 from functools import cache
 
 import numpy as np
+from numpy.polynomial import chebyshev
 
-from geardyn.dynamics.tables import PhaseTables, tabulate
-from geardyn.parameters.dimensionless import DimensionlessParameters
+from geardyn.dynamics.tables import PhaseTable, tabulate
+from geardyn.parameters.dimensionless import DimensionlessParameters, scales
 from geardyn.parameters.paper import PAPER_POWER_W, PAPER_SPEEDS_RPM, table1_pair
 from geardyn.physics.contact import CONTACT_RANGES, HysteresisLaw
 from geardyn.dynamics.codes import BoundaryLaw, DampingRule, ImpactKind, ModelKind, PulseTime, StartState
@@ -84,7 +85,47 @@ class MeshExcitation:
         return MeshGeometry(self.pair).double_zone_fraction
 
 
+def phase_breaks(ex: MeshExcitation) -> list[float]:
+    """The phases of one mesh period where the model's functions jump or kink: 0, eps - 1,
+    the pitch-point passages of the two pairs, 1."""
+    geom = MeshGeometry(ex.pair)
+    pos, pb, f = geom.positions, ex.pair.base_pitch, geom.double_zone_fraction
+    pitch = (pos["P"] - pos["Mi"]) / pb
+    return sorted({0.0, f, 1.0} | {p for p in (pitch, pitch - 1.0) if 0.0 < p < 1.0 and abs(p - f) > 1e-9})
+
+
+#: Degree of the Chebyshev interpolant of the potential-energy stiffness on each piece.
+TVMS_DEGREE = 24
+
+
+@cache
+def kbar_series(ex: MeshExcitation) -> tuple[np.ndarray, tuple[np.ndarray, ...]]:
+    """kbar as one Chebyshev series in u = 2 (phase - a) / (b - a) - 1 per piece [a, b] of
+    ``phase_breaks`` (kbar is smooth there: degree ``TVMS_DEGREE`` reaches round-off for the
+    potential-energy stiffness and is exact for the square and harmonic forms), so that
+    the stiffness itself is evaluated only at these nodes."""
+    breaks = np.array(phase_breaks(ex))
+    nodes = np.cos(np.pi * (np.arange(TVMS_DEGREE + 1) + 0.5) / (TVMS_DEGREE + 1))
+    series = tuple(chebyshev.chebfit(nodes, _kbar_exact(ex, a + (nodes + 1.0) * (b - a) / 2.0), TVMS_DEGREE)
+                   for a, b in zip(breaks[:-1], breaks[1:]))
+    return breaks, series
+
+
 def _kbar(ex: MeshExcitation, phase: np.ndarray) -> np.ndarray:
+    """kbar at mesh phases: the piecewise series of :func:`kbar_series` for the TVMS, the
+    closed forms otherwise."""
+    if ex.stiffness is not StiffnessModel.TVMS:
+        return _kbar_exact(ex, phase)
+    breaks, series = kbar_series(ex)
+    piece = np.clip(np.searchsorted(breaks, phase, side="right") - 1, 0, len(series) - 1)
+    a, b = breaks[piece], breaks[piece + 1]
+    u = 2.0 * (phase - a) / (b - a) - 1.0
+    return np.choose(piece, [chebyshev.chebval(u, c) for c in series])
+
+
+def _kbar_exact(ex: MeshExcitation, phase: np.ndarray) -> np.ndarray:
+    """kbar at mesh phases from its definition: the potential-energy stiffness over its
+    mean, the square wave or the harmonic form."""
     f = ex.double_zone_fraction
     if ex.stiffness is StiffnessModel.TVMS:
         return stiffness_at(ex.pair, phase, ex.coupling) / mesh_stiffness(ex.pair, coupling=ex.coupling).zone_means()[0]
@@ -112,32 +153,58 @@ def _friction_factor(ex: MeshExcitation, s: np.ndarray, share: np.ndarray) -> np
     return np.where(inside, 1.0 + np.sign(s_in - geom.positions["P"]) * mu * g, 1.0)
 
 
-@cache
-def phase_tables(ex: MeshExcitation) -> PhaseTables:
-    """The five periodic functions of ``ex`` as Chebyshev segments (cached)."""
+def pair_functions(ex: MeshExcitation, phase: np.ndarray) -> tuple[np.ndarray, ...]:
+    """kbar, the load shares L_e, L_l and the friction factors h_e, h_l of the entering and
+    leaving pairs at mesh phases in [0, 1)."""
     geom = MeshGeometry(ex.pair)
-    pos, pb, f = geom.positions, ex.pair.base_pitch, geom.double_zone_fraction
-    pitch = (pos["P"] - pos["Mi"]) / pb
-    breaks = sorted({0.0, f, 1.0} | {p for p in (pitch, pitch - 1.0) if 0.0 < p < 1.0 and abs(p - f) > 1e-9})
+    pos = geom.positions
+    s_e, s_l = geom.pair_positions(phase)
+    share_e = paper_share(s_e, pos)
+    share_l = np.where(np.isfinite(s_l), paper_share(np.nan_to_num(s_l, nan=pos["Mo"]), pos), 0.0)
+    return (_kbar(ex, phase), share_e, share_l, _friction_factor(ex, s_e, share_e),
+            _friction_factor(ex, np.nan_to_num(s_l, nan=pos["P"]), share_l))
 
-    def functions(phase: np.ndarray) -> np.ndarray:
-        s_e, s_l = geom.pair_positions(phase)
-        share_e = paper_share(s_e, pos)
-        share_l = np.where(np.isfinite(s_l), paper_share(np.nan_to_num(s_l, nan=pos["Mo"]), pos), 0.0)
-        return np.vstack([_kbar(ex, phase), share_e, share_l,
-                          _friction_factor(ex, s_e, share_e), _friction_factor(ex, np.nan_to_num(s_l, nan=pos["P"]), share_l)])
 
-    return tabulate(breaks, functions, degree=24)
+def _columns(ex: MeshExcitation, impacts: bool, rule: DampingRule, damping_in_backlash: bool, phase: np.ndarray):
+    """The table columns (``tables.COLUMNS``) of a model at mesh phases: k_c, the weights of
+    xi x' in contact and in the backlash, cos(2 pi phase), the entering pair's k_c and
+    damping weight (docs/model.md 7.3)."""
+    kbar, share_e, share_l, friction_e, friction_l = pair_functions(ex, phase)
+    one = np.ones_like(phase)
+    cos = np.cos(2.0 * np.pi * phase)
+    if not impacts:                                  # Kahraman & Singh: kbar f(x) + xi x' in every state
+        return np.vstack([kbar, one, one, cos, kbar, one])
+    weight_e, weight_l = friction_e * share_e, friction_l * share_l
+    if rule is DampingRule.SHARED:
+        contact, entering, free = weight_e + weight_l, weight_e, one
+    elif rule is DampingRule.PER_PAIR:               # each pair in its meshing window carries xi x'
+        contact = friction_e + np.where(share_l > 0.0, friction_l, 0.0)
+        entering, free = friction_e, contact
+    else:
+        contact, entering, free = one, share_e / (share_e + share_l), one
+    free = free if damping_in_backlash else 0.0 * free
+    return np.vstack([kbar * (weight_e + weight_l), contact, free, cos, kbar * weight_e, entering])
+
+
+@cache
+def _phase_table(ex: MeshExcitation, impacts: bool, rule: DampingRule, damping_in_backlash: bool) -> PhaseTable:
+    return tabulate(phase_breaks(ex), lambda phase: _columns(ex, impacts, rule, damping_in_backlash, phase))
+
+
+def phase_table(model: ImpactFreeModel | ImpactModel) -> PhaseTable:
+    """The model's periodic functions as a Chebyshev table (cached)."""
+    if isinstance(model, ImpactModel):
+        return _phase_table(model.excitation, True, model.damping_rule, model.damping_in_backlash)
+    return _phase_table(model.excitation, False, DampingRule.UNIFORM, True)
 
 
 @cache
 def switching_pulses(ex: MeshExcitation, restitution: float, law: HysteresisLaw) -> np.ndarray:
-    """Rows (phase start, phase width, peak / F, pair 0 entering or 1 leaving, kind) of the
+    """Rows (phase start, duration (s), peak / F, pair 0 entering or 1 leaving, kind) of the
     four switching impact pulses of one mesh period, from the energy method at
     ``ex.reference`` (the impact force alone, relative to the normal load)."""
     pair, op = ex.pair, ex.reference
     cycle = switching_impacts(pair, op, restitution, law, reading=SwitchingReading.PULSE)
-    period = MeshGeometry(pair).mesh_period(op.speed_rpm)
     load = op.normal_load(pair)
     f = MeshGeometry(pair).double_zone_fraction
     # mesh-in of the entering pair and single-to-double of the leaving pair at phase 0,
@@ -147,33 +214,63 @@ def switching_pulses(ex: MeshExcitation, restitution: float, law: HysteresisLaw)
     for name, _ in SWITCHES:
         imp = cycle.impacts[name]
         start, pair_index = where[name]
-        rows.append((start, imp.impact.duration / period, imp.impact.peak_force / load, pair_index,
-                     ImpactKind[name.upper()]))
+        rows.append((start, imp.impact.duration, imp.impact.peak_force / load, pair_index, ImpactKind[name.upper()]))
     return np.array(rows, dtype=float)
+
+
+#: The longest switching pulse, in mesh periods, that the model takes as an isolated impact
+#: (with the Table 2 calibration a pulse lasts 6e-4 to 8e-4 periods at the reference point,
+#: and about 1.6 periods in the model's own time at omega = 1.2).
+MAX_PULSE_PERIODS = 4.0
+
+#: Columns of a pulse row of the kernel: the phase window [a, b] of one period in which
+#: the pulse acts, its origin and width in phase (value peak sin(pi (phase - origin) /
+#: width)), its peak / F, pair, kind, and whether it starts at a (logged there).
+PULSE_COLUMNS = ("a", "b", "origin", "width", "peak", "pair", "kind", "starts")
+
+
+def pulse_rows(pulses: np.ndarray, widths: np.ndarray) -> np.ndarray:
+    """The kernel's pulse rows (``PULSE_COLUMNS``) of pulses (start, _, peak, pair, kind)
+    with ``widths`` in mesh periods: a pulse longer than what is left of its period goes on
+    in the next ones, so every period holds the tails of the pulses started before it
+    (the models are periodic with the mesh period)."""
+    rows = []
+    for (start, _, peak, pair_index, kind), width in zip(pulses, widths):
+        for j in range(int(math.ceil(start + width)) + 1):      # started j periods earlier
+            a, b = max(0.0, start - j), min(1.0, start - j + width)
+            if b > a:
+                rows.append((a, b, start - j, width, peak, pair_index, kind, 1.0 if j == 0 else 0.0))
+    return np.array(rows, dtype=float).reshape(-1, len(PULSE_COLUMNS))
+
+
+def time_events(table: PhaseTable, rows: np.ndarray) -> np.ndarray:
+    """The sorted phases in [0, 1] where every step ends: the table's piece boundaries and
+    the ends of every pulse window."""
+    return np.unique(np.concatenate([table.breaks, rows[:, 0], rows[:, 1]]))
 
 
 @dataclass(frozen=True)
 class KernelArguments:
-    """Everything the kernel needs, as numbers and arrays."""
+    """Everything the kernel needs, packed as it takes them: ``numbers`` (model kind, F,
+    omega, xi, eps, D, the restitution and hysteresis factor of the boundary impacts, the
+    boundary law), ``table`` (breaks, first, coef, length of the :class:`PhaseTable`),
+    ``pulses`` (rows of ``PULSE_COLUMNS``) and ``events`` (the time events in phase)."""
 
-    model: int
-    load: float
-    omega: float
-    damping: float
-    error: float
-    backlash: float
-    restitution: float
-    hysteresis: float
-    boundary_rule: int
-    damping_in_backlash: bool
-    breaks: np.ndarray
-    coef: np.ndarray
-    length: np.ndarray
+    numbers: tuple
+    table: tuple
     pulses: np.ndarray
+    events: np.ndarray
 
-    def model_numbers(self) -> tuple:
-        """The fields in the order of the kernels' first arguments (``integrate``, ``advance``)."""
-        return tuple(getattr(self, f.name) for f in fields(self))
+    @property
+    def backlash(self) -> float:
+        return self.numbers[5]
+
+
+def _arguments(kind: ModelKind, p: DimensionlessParameters, restitution: float, hysteresis: float,
+               law: BoundaryLaw, table: PhaseTable, rows: np.ndarray) -> KernelArguments:
+    numbers = (int(kind), p.load, p.omega, p.damping, p.error, p.backlash, restitution, hysteresis, int(law))
+    return KernelArguments(numbers, (table.breaks, table.first, table.coef, table.length), rows,
+                           time_events(table, rows))
 
 
 @dataclass(frozen=True)
@@ -184,11 +281,8 @@ class ImpactFreeModel:
     name: str = field(default="impact-free", init=False)
 
     def kernel_arguments(self, p: DimensionlessParameters) -> KernelArguments:
-        t = phase_tables(self.excitation)
-        return KernelArguments(int(ModelKind.IMPACT_FREE), p.load, p.omega, p.damping, p.error, p.backlash, p.restitution,
-                               0.0, 0, True, t.breaks, t.coef, t.length, np.zeros((0, 5)))
-
-
+        return _arguments(ModelKind.IMPACT_FREE, p, p.restitution, 0.0, BoundaryLaw.FORCE, phase_table(self),
+                          np.zeros((0, len(PULSE_COLUMNS))))
 @dataclass(frozen=True)
 class ImpactModel:
     """The model with tooth switching and boundary impacts (paper 4.1), with every reading
@@ -219,23 +313,36 @@ class ImpactModel:
             object.__setattr__(self, "boundary_restitution",
                                CONTACT_RANGES["restitution"].check("boundary_restitution", self.boundary_restitution))
 
+    def pulse_widths(self, p: DimensionlessParameters, pulses: np.ndarray) -> np.ndarray:
+        """The pulses' widths in mesh periods: duration / mesh period at the reference
+        operating point, or duration omega_n / (2 pi / omega) in the model's own time."""
+        pair = self.excitation.pair
+        if self.pulse_time is PulseTime.REFERENCE:
+            return pulses[:, 1] / MeshGeometry(pair).mesh_period(self.excitation.reference.speed_rpm)
+        omega_n = scales(pair, 1.0, self.excitation.coupling).natural_frequency
+        return pulses[:, 1] * omega_n / p.period
+
     def kernel_arguments(self, p: DimensionlessParameters) -> KernelArguments:
-        t = phase_tables(self.excitation)
-        pulses = (switching_pulses(self.excitation, p.restitution, self.hysteresis) if self.switching
-                  else np.zeros((0, 5)))
-        return KernelArguments(int(ModelKind.IMPACT), p.load, p.omega, p.damping, p.error, p.backlash, p.restitution,
-                               self.hysteresis.factor(p.restitution),
-                               int(self.boundary_law),
-                               self.damping_in_backlash, t.breaks, t.coef, t.length, pulses)
+        rows = np.zeros((0, len(PULSE_COLUMNS)))
+        if self.switching:
+            pulses = switching_pulses(self.excitation, p.restitution, self.hysteresis)
+            widths = self.pulse_widths(p, pulses)
+            if widths.max() > MAX_PULSE_PERIODS:
+                cause = ("restitution", "the impact duration grows like 1 / e") if self.pulse_time is PulseTime.REFERENCE \
+                    else ("pulse_time", "in the model's own time the width grows with omega")
+                raise InvalidParameter(cause[0], f"the switching impact pulses would last {widths.max():.3g} mesh periods "
+                                                 f"({cause[1]}); they are read as isolated impacts, at most "
+                                                 f"{MAX_PULSE_PERIODS} periods long: change it, or turn the "
+                                                 "switching pulses off")
+            rows = pulse_rows(pulses, widths)
+        e = p.restitution if self.boundary_restitution is None else self.boundary_restitution
+        return _arguments(ModelKind.IMPACT, p, e, self.hysteresis.factor(e), self.boundary_law, phase_table(self), rows)
 
 
 def contact_stiffness(model: ImpactFreeModel | ImpactModel, phase: float) -> float:
     """k_c at a mesh phase: kbar for the impact-free model, kbar sum_c h_c L_c for the impact
     model (the stiffness that the boundary impact force and the static contact see)."""
-    kbar, share_e, share_l, friction_e, friction_l = phase_tables(model.excitation)(phase)[:, 0]
-    if isinstance(model, ImpactFreeModel):
-        return float(kbar)
-    return float(kbar * (friction_e * share_e + friction_l * share_l))
+    return float(phase_table(model)(phase)[0, 0])
 
 
 def start_point(model: ImpactFreeModel | ImpactModel, params: DimensionlessParameters,

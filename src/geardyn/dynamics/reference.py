@@ -1,9 +1,11 @@
 """A plain scipy ``solve_ivp`` integration of the impact-free model, the independent
 reference that the kernel is checked and benchmarked against (issue: accuracy target).
 
-Same equations as the kernel, integrated with DOP853 piece by piece between the
-segment boundaries of the tabulated excitation, restarting at every kink x = +-D
-(terminal events), so that the high-order method never steps over a discontinuity.
+Same equations as the kernel, but not its phase table: kbar from the per-piece series of
+:func:`~geardyn.dynamics.models.kbar_series` and the excitation from ``math.cos``,
+integrated with DOP853 piece by piece between the phase breaks, restarting at every
+kink x = +-D (terminal events), so that the high-order method never steps over a
+discontinuity.
 """
 
 from __future__ import annotations
@@ -14,26 +16,27 @@ import numpy as np
 from numpy.polynomial import chebyshev
 from scipy.integrate import solve_ivp
 
-from geardyn.dynamics.models import ImpactFreeModel
+from geardyn.dynamics.models import ImpactFreeModel, kbar_series
 from geardyn.parameters.dimensionless import DimensionlessParameters
 
 
 def reference_poincare(model: ImpactFreeModel, params: DimensionlessParameters, periods: int,
                        x0: tuple[float, float] = (0.0, 0.0), rtol: float = 1e-11, atol: float = 1e-13) -> np.ndarray:
     """Poincare points (periods + 1, 2) of the impact-free model by ``solve_ivp``."""
-    args = model.kernel_arguments(params)
-    period = 2.0 * math.pi / args.omega
-    d = args.backlash
+    breaks, series = kbar_series(model.excitation)
+    p = params
+    period = p.period
+    d = p.backlash
 
     def kbar(phase: float, seg: int) -> float:
-        a, b = args.breaks[seg], args.breaks[seg + 1]
-        return chebyshev.chebval(2.0 * (phase - a) / (b - a) - 1.0, args.coef[seg, 0, : args.length[seg, 0]])
+        a, b = breaks[seg], breaks[seg + 1]
+        return chebyshev.chebval(2.0 * (phase - a) / (b - a) - 1.0, series[seg])
 
     def make_rhs(seg: int, t_start: float):
         def rhs(t, y):
             x, v = y
             fx = x - d if x > d else (x + d if x < -d else 0.0)
-            return [v, args.load + args.error * args.omega**2 * math.cos(args.omega * t) - args.damping * v
+            return [v, p.load + p.error * p.omega**2 * math.cos(p.omega * t) - p.damping * v
                     - kbar((t - t_start) / period, seg) * fx]
         return rhs
 
@@ -51,8 +54,8 @@ def reference_poincare(model: ImpactFreeModel, params: DimensionlessParameters, 
     out[0] = y
     for k in range(periods):
         t_start = k * period
-        for seg in range(len(args.breaks) - 1):
-            t, t_end = t_start + args.breaks[seg] * period, t_start + args.breaks[seg + 1] * period
+        for seg in range(len(breaks) - 1):
+            t, t_end = t_start + breaks[seg] * period, t_start + breaks[seg + 1] * period
             rhs = make_rhs(seg, t_start)
             while t < t_end:
                 sol = solve_ivp(rhs, (t, t_end), y, method="DOP853", rtol=rtol, atol=atol,

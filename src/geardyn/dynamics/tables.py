@@ -1,12 +1,18 @@
 """Periodic functions of the mesh phase, tabulated for the kernel (paper 4.1).
 
 One mesh period (phase 0..1, phase 0 = mesh-in of the entering pair) is cut into smooth
-segments at every jump of the stiffness, the load distribution ratios and the friction
-factors (0, the end of the double-tooth zone eps - 1, the pitch-point passages). On each
-segment every function is a Chebyshev series in u = 2 (phase - a)/(b - a) - 1. Functions,
-in this order: kbar (mesh stiffness / its mean), L_e, L_l (load shares of the entering
-and leaving pairs), h_e, h_l (their friction factors 1 + lambda mu g, see
-:mod:`geardyn.physics.meshing_force`).
+*pieces* at every jump of the stiffness, the load distribution ratios and the friction
+factors (0, the end of the double-tooth zone eps - 1, the pitch-point passages); the
+kernel ends a step at every piece boundary. Each piece is split into equal
+*sub-segments*, as many as a Chebyshev series of ``TERMS`` terms needs to represent every
+column to ``TOLERANCE`` of its largest value (short sub-segments, low degree); the kernel
+finds the sub-segment of a phase by one multiplication, without ending a step there.
+
+The columns are what the model's equation of motion needs, already combined (``COLUMNS``):
+the contact stiffness k_c, the weights of xi x' in contact and in the backlash, cos(2 pi
+phase) (the excitation cos(omega tau), periodic with the mesh period), and the entering
+pair's parts of the first two (the pair forces of the samples). The first ``HOT`` columns
+are evaluated together at every stage of a step.
 """
 
 from __future__ import annotations
@@ -16,43 +22,77 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.polynomial import chebyshev
 
-FUNCTIONS = ("kbar", "share_entering", "share_leaving", "friction_entering", "friction_leaving")
+COLUMNS = ("contact_stiffness", "contact_damping", "free_damping", "cos", "entering_stiffness", "entering_damping")
+#: Columns evaluated at every stage (the others only at the samples).
+HOT = 4
+#: Terms of each sub-segment's series, and the largest number of sub-segments of a piece.
+TERMS, MAX_SUBSEGMENTS = 8, 512
+#: The largest coefficient left out of a series, relative to its column's largest value.
+TOLERANCE = 1e-15
 
 
 @dataclass(frozen=True)
-class PhaseTables:
-    """``breaks`` (nseg + 1) segment boundaries in phase; ``coef`` (nseg, 5, ncoef);
-    ``length`` (nseg, 5) the number of significant coefficients of each series (the
-    trailing ones below 1e-15 of the largest are dropped)."""
+class PhaseTable:
+    """``breaks`` (pieces + 1) the piece boundaries in phase; ``first`` (pieces + 1) the index
+    of each piece's first sub-segment (the last entry: their number); ``coef`` (sub-segments,
+    ``TERMS``, columns) the Chebyshev coefficients in u = 2 (phase - a) / (b - a) - 1 on each
+    sub-segment [a, b], zero beyond a series' significant terms; ``length`` (sub-segments, 2)
+    the most significant terms of a hot column and of any column."""
 
     breaks: np.ndarray
+    first: np.ndarray
     coef: np.ndarray
     length: np.ndarray
 
+    def locate(self, phase: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(sub-segment index, u) of phases in [0, 1]: as the kernel finds them."""
+        piece = np.clip(np.searchsorted(self.breaks, phase, side="right") - 1, 0, len(self.breaks) - 2)
+        a, b = self.breaks[piece], self.breaks[piece + 1]
+        count = self.first[piece + 1] - self.first[piece]
+        local = np.minimum(((phase - a) * count / (b - a)).astype(np.int64), count - 1)
+        width = (b - a) / count
+        u = np.clip(2.0 * (phase - (a + local * width)) / width - 1.0, -1.0, 1.0)
+        return self.first[piece] + local, u
+
     def __call__(self, phase) -> np.ndarray:
-        """Evaluate the five functions at ``phase`` (periodic); returns (5, n)."""
+        """Every column at ``phase`` (periodic); returns (columns, n)."""
         phase = np.atleast_1d(np.asarray(phase, dtype=float)) % 1.0
-        seg = np.clip(np.searchsorted(self.breaks, phase, side="right") - 1, 0, len(self.breaks) - 2)
-        a, b = self.breaks[seg], self.breaks[seg + 1]
-        u = 2.0 * (phase - a) / (b - a) - 1.0
-        return np.array([[chebyshev.chebval(u[i], self.coef[seg[i], f]) for i in range(phase.size)]
-                         for f in range(len(FUNCTIONS))])
+        sub, u = self.locate(phase)
+        return np.array([[chebyshev.chebval(u[i], self.coef[sub[i], :, c]) for i in range(phase.size)]
+                         for c in range(len(COLUMNS))])
 
 
-def tabulate(breaks, functions, degree: int = 24) -> PhaseTables:
-    """Chebyshev interpolants of degree ``degree`` of ``functions(phase) -> (5, n)`` on each
-    segment between consecutive ``breaks`` (evaluated strictly inside each segment)."""
+def _fit(functions, a: float, b: float, count: int) -> np.ndarray:
+    """Coefficients (count, TERMS, columns) of the interpolants on ``count`` equal parts of [a, b]."""
+    nodes = np.cos(np.pi * (np.arange(TERMS) + 0.5) / TERMS)            # Chebyshev points, open
+    edges = np.linspace(a, b, count + 1)
+    phases = (edges[:-1, None] + (nodes[None, :] + 1.0) * (np.diff(edges)[:, None] / 2.0)).ravel()
+    values = functions(phases).reshape(len(COLUMNS), count, TERMS)
+    return np.stack([chebyshev.chebfit(nodes, values[:, s, :].T, TERMS - 1) for s in range(count)])
+
+
+def tabulate(breaks, functions) -> PhaseTable:
+    """The table of ``functions(phase) -> (columns, n)`` on the pieces between consecutive
+    ``breaks`` (evaluated strictly inside each piece): per piece the fewest equal
+    sub-segments (a power of 2) whose series of ``TERMS`` terms drop nothing above
+    ``TOLERANCE`` times the column's largest value."""
     breaks = np.asarray(breaks, dtype=float)
-    coef = np.zeros((len(breaks) - 1, len(FUNCTIONS), degree + 1))
-    length = np.ones((len(breaks) - 1, len(FUNCTIONS)), dtype=np.int64)
-    nodes = np.cos(np.pi * (np.arange(degree + 1) + 0.5) / (degree + 1))     # Chebyshev points, open
-    for s in range(len(breaks) - 1):
-        a, b = breaks[s], breaks[s + 1]
-        values = functions(a + (nodes + 1.0) * (b - a) / 2.0)
-        for f in range(len(FUNCTIONS)):
-            c = chebyshev.chebfit(nodes, values[f], degree)
-            significant = np.flatnonzero(np.abs(c) > 1e-15 * max(np.abs(c).max(), 1e-300))
-            n = int(significant[-1]) + 1 if significant.size else 1
-            coef[s, f, :n] = c[:n]
-            length[s, f] = n
-    return PhaseTables(breaks, coef, length)
+    scale = np.maximum(np.max(np.abs(functions(np.linspace(0.0, 1.0, 257)[1:-1])), axis=1), 1e-300)
+    parts = []
+    for a, b in zip(breaks[:-1], breaks[1:]):
+        count = 1
+        while True:
+            coef = _fit(functions, a, b, count)
+            tail = np.max(np.abs(coef[:, -2:, :]), axis=(0, 1))
+            if np.all(tail <= TOLERANCE * scale) or count >= MAX_SUBSEGMENTS:
+                break
+            count *= 2
+        parts.append(coef)
+    coef = np.concatenate(parts)
+    # chop each series after its last coefficient above the tolerance
+    significant = np.abs(coef) > TOLERANCE * scale
+    kept = np.where(significant.any(axis=1), TERMS - np.argmax(significant[:, ::-1, :], axis=1), 1)  # (sub, col)
+    coef[np.arange(TERMS)[None, :, None] >= kept[:, None, :]] = 0.0
+    length = np.column_stack([kept[:, :HOT].max(axis=1), kept.max(axis=1)])
+    first = np.concatenate([[0], np.cumsum([len(p) for p in parts])]).astype(np.int64)
+    return PhaseTable(breaks, first, np.ascontiguousarray(coef), length.astype(np.int64))

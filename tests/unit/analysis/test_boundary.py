@@ -6,7 +6,7 @@ References:
   is F_max of the impact log (kinds 4 surface boundary, 5 back boundary), statistics over
   the impacts at tau >= transient mesh periods, 0 for a boundary without impacts.
 - docs/model.md 7.3: F_max = v sqrt(k_c 3 / (3 + 2 chi(e))) with the contact stiffness
-  k_c = kbar sum_c h_c L_c at the impact instant (geardyn.dynamics.models.phase_tables
+  k_c = kbar sum_c h_c L_c at the impact instant (geardyn.dynamics.models.pair_functions:
   rows kbar, L_e, L_l, h_e, h_l), chi the hysteresis factor of the model's law.
 - Paper Table 6 (published.toml [table6]): a load above a critical value suppresses the
   boundary impacts; collision and maximum impact force correlate positively.
@@ -35,7 +35,7 @@ from geardyn.analysis.boundary import (
     suppression_threshold,
     trajectory_statistics,
 )
-from geardyn.dynamics.models import ImpactFreeModel, ImpactModel, phase_tables
+from geardyn.dynamics.models import ImpactFreeModel, ImpactModel, pair_functions, phase_breaks
 from geardyn.dynamics.codes import Status
 from geardyn.dynamics.simulate import Integration, simulate
 from geardyn.dynamics.steady_state import boundary_impacts
@@ -153,15 +153,15 @@ def test_log_overflow_warns_and_a_complete_log_does_not(light_fast):
 
 
 def _contact_stiffness(phase) -> np.ndarray:
-    kbar, share_e, share_l, h_e, h_l = phase_tables(MODEL.excitation)(phase)
+    kbar, share_e, share_l, h_e, h_l = pair_functions(MODEL.excitation, np.asarray(phase, dtype=float))
     return kbar * (h_e * share_e + h_l * share_l)
 
 
 def test_fmax_over_velocity_lies_within_the_stiffness_extremes(stats, restitution):
     chi = MODEL.hysteresis.factor(restitution)
-    t = phase_tables(MODEL.excitation)
+    breaks = np.array(phase_breaks(MODEL.excitation))
     grid = np.unique(np.concatenate([np.linspace(0.0, 1.0, 4001),
-                                     np.clip(np.concatenate([t.breaks - 1e-12, t.breaks + 1e-12]), 0.0, 1.0 - 1e-15)]))
+                                     np.clip(np.concatenate([breaks - 1e-12, breaks + 1e-12]), 0.0, 1.0 - 1e-15)]))
     k = _contact_stiffness(grid)
     kmin, kmax = float(k.min()), float(k.max())
     assert 0.0 < kmin < kmax

@@ -129,7 +129,7 @@ def test_state_is_bit_identical_to_simulate_and_to_the_benettin_reference():
     # restart=True: the reference trajectory of top_lyapunov (advance period by period)
     run = variational_run(model, CASE3, periods=20, transient=30, restart=True)
     a = model.kernel_arguments(CASE3)
-    args = a.model_numbers()
+    args = (a.numbers, a.table, a.pulses, a.events)
     i = Integration()
     tail = (i.rtol, i.atol, i.max_steps, i.chatter_velocity)
     states, modes, status = np.zeros((1, 2)), np.array([K.DISENGAGED]), np.zeros(1, dtype=np.int64)

@@ -32,15 +32,15 @@ import pytest
 
 from geardyn.dynamics import _kernels as K
 from geardyn.dynamics.models import (
-    BoundaryRule,
     ImpactFreeModel,
     ImpactModel,
     MeshExcitation,
     StiffnessModel,
-    phase_tables,
+    pair_functions,
+    contact_stiffness,
 )
 from geardyn.dynamics.reference import reference_poincare
-from geardyn.dynamics.codes import Contact, ImpactKind, Status
+from geardyn.dynamics.codes import BoundaryLaw, Contact, ImpactKind, Status
 from geardyn.dynamics.simulate import TOLERANCES, Integration, simulate
 from geardyn.parameters.dimensionless import RANGES, DimensionlessParameters
 from geardyn.physics.errors import InvalidParameter
@@ -120,7 +120,7 @@ def test_fixed_step_rk4_has_order_four_in_one_contact_region(stiffness):
     assert np.all((order >= 3.8) & (order <= 4.2)), order
 
 
-@pytest.mark.parametrize("model", [IMPACT_FREE_SQUARE, ImpactModel(), ImpactModel(boundary_rule=BoundaryRule.PAPER)],
+@pytest.mark.parametrize("model", [IMPACT_FREE_SQUARE, ImpactModel(), ImpactModel(boundary_law=BoundaryLaw.PAPER)],
                          ids=["impact-free", "impact", "impact-paper-rule"])
 @pytest.mark.parametrize("params", [CASE1, CASE2, CASE3, CASE4], ids=["case1", "case2", "case3", "case4"])
 def test_samples_lie_in_the_region_of_their_contact_mode(model, params):
@@ -170,77 +170,92 @@ def test_grazing_excursion_shorter_than_a_step_is_detected(integration, tol):
 
 
 # --------------------------------------------------------------------------- impacts
-def _impact_arguments(params, model=None):
+def _call_boundary_impact(params, t, v, boundary, chatter_velocity=1e-9, model=None):
+    """K._boundary_impact at time t with the model's contact stiffness and F_d there."""
     model = model or ImpactModel()
-    return model.kernel_arguments(params), phase_tables(model.excitation)
-
-
-def _call_boundary_impact(args, t, v, boundary, chatter_velocity=1e-9):
-    period = 2 * math.pi / args.omega
-    phase = (t % period) / period
-    seg = int(np.searchsorted(args.breaks, phase, side="right") - 1)
-    return K._boundary_impact(float(t), float(v), float(boundary), float(t - t % period), period,
-                              float(args.breaks[seg]), float(args.breaks[seg + 1]), args.coef, args.length, seg,
-                              args.load, args.omega, args.error, args.restitution, args.hysteresis,
-                              args.boundary_rule, float(chatter_velocity))
+    pressing = params.load + params.error * params.omega**2 * math.cos(params.omega * t)
+    k_c = contact_stiffness(model, (t % params.period) / params.period)
+    return K._boundary_impact(float(v), float(boundary), k_c, pressing, model.kernel_arguments(params).numbers,
+                              float(chatter_velocity))
 
 
 def test_boundary_impact_map_is_exact():
     """_boundary_impact: rebound -e v, entry e v (== to the last bit), F_max =
     |v| sqrt(k_c 3 / (3 + 2 chi)) with k_c = kbar (h_e L_e + h_l L_l)."""
     p = DimensionlessParameters(load=0.5, omega=1.2, damping=0.05, error=0.12, restitution=0.555)
-    args, tables = _impact_arguments(p)
+    model = ImpactModel()
     e = p.restitution
     excitation = p.load + p.error * p.omega**2          # at t = 0
     # fast approach at +D: F_max > F_d -> rebound, stays disengaged
     v = 1.2345678901234567
-    v_new, mode, outcome, kind, f_max = _call_boundary_impact(args, 0.0, v, +1.0)
+    v_new, mode, outcome, kind, f_max = _call_boundary_impact(p, 0.0, v, +1.0)
     assert (outcome, mode, kind) == (K.REBOUND, K.DISENGAGED, SURFACE_KIND)
     assert v_new == -e * v
-    kbar, le, ll, he, hl = tables(0.0)[:, 0]
+    kbar, le, ll, he, hl = (float(f[0]) for f in pair_functions(model.excitation, np.array([0.0])))
     k_contact = kbar * (he * le + hl * ll)
-    assert f_max == pytest.approx(v * math.sqrt(k_contact * 3 / (3 + 2 * args.hysteresis)), rel=1e-13)
+    chi = model.hysteresis.factor(e)
+    assert f_max == pytest.approx(v * math.sqrt(k_contact * 3 / (3 + 2 * chi)), rel=1e-13)
     assert f_max > excitation
     # slow approach at +D: F_max < F_d -> the teeth enter meshing
     v = 0.0123456789
-    v_new, mode, outcome, kind, f_max = _call_boundary_impact(args, 0.0, v, +1.0)
+    v_new, mode, outcome, kind, f_max = _call_boundary_impact(p, 0.0, v, +1.0)
     assert (outcome, mode, kind) == (K.ENTER, K.SURFACE, SURFACE_KIND)
     assert v_new == e * v
     assert f_max < excitation
 
 
 def test_boundary_impact_back_rules():
-    """At -D: symmetric rule rebounds when F_max > -F_d, the paper's printed inequality
-    when F_max < -F_d (docs/model.md, models.py)."""
+    """At -D: the force law rebounds when F_max > -F_d, the paper's printed inequality
+    when F_max < -F_d (docs/model.md 7.3, codes.BoundaryLaw)."""
     p = DimensionlessParameters(load=0.5, omega=1.2, damping=0.05, error=0.12, restitution=0.7)
     v = -0.8
-    args, _ = _impact_arguments(p)
-    v_new, mode, outcome, kind, _ = _call_boundary_impact(args, 0.0, v, -1.0)
+    v_new, mode, outcome, kind, _ = _call_boundary_impact(p, 0.0, v, -1.0)
     assert (outcome, mode, kind) == (K.REBOUND, K.DISENGAGED, BACK_KIND) and v_new == -0.7 * v
-    args, _ = _impact_arguments(p, ImpactModel(boundary_rule=BoundaryRule.PAPER))
-    v_new, mode, outcome, kind, _ = _call_boundary_impact(args, 0.0, v, -1.0)
+    paper = ImpactModel(boundary_law=BoundaryLaw.PAPER)
+    v_new, mode, outcome, kind, _ = _call_boundary_impact(p, 0.0, v, -1.0, model=paper)
     assert (outcome, mode, kind) == (K.ENTER, K.BACK, BACK_KIND) and v_new == 0.7 * v
+
+
+@pytest.mark.parametrize("v", [1.2345678901234567, 0.0123456789], ids=["fast", "slow"])
+def test_boundary_laws_at_the_surface(v):
+    """At +D, fast (F_max > F_d) and slow (F_max < F_d) approaches: the force law rebounds
+    the fast one and lets the slow one in; the printed table (both rows x'+ = e x'-) and
+    the absorbing law let both in with e v; the classical impact oscillator rebounds both
+    with -e v; the boundary restitution replaces the parameters' e in every map."""
+    p = DimensionlessParameters(load=0.5, omega=1.2, damping=0.05, error=0.12, restitution=0.555)
+    fast = v > 1.0
+    expected = {BoundaryLaw.FORCE: K.REBOUND if fast else K.ENTER, BoundaryLaw.PAPER: K.ENTER,
+                BoundaryLaw.REBOUND: K.REBOUND, BoundaryLaw.ABSORB: K.ENTER}
+    for law, outcome_expected in expected.items():
+        for e in (None, 0.93):
+            model = ImpactModel(boundary_law=law, boundary_restitution=e)
+            v_new, mode, outcome, kind, f_max = _call_boundary_impact(p, 0.0, v, +1.0, model=model)
+            factor = -(e or p.restitution) if outcome_expected == K.REBOUND else (e or p.restitution)
+            assert (outcome, kind) == (outcome_expected, SURFACE_KIND), (law, e)
+            assert mode == (K.DISENGAGED if outcome_expected == K.REBOUND else K.SURFACE)
+            assert v_new == factor * v
+            chi = model.hysteresis.factor(e or p.restitution)          # the boundary restitution's hysteresis
+            assert f_max == pytest.approx(v * math.sqrt(contact_stiffness(model, 0.0) * 3 / (3 + 2 * chi)),
+                                          rel=1e-13)
 
 
 def test_boundary_impact_sticks_below_chatter_velocity():
     """A rebound whose outgoing speed e |v| is at most chatter_velocity ends in contact
     with v = 0; just above it, it still rebounds."""
     # Case 4 at omega tau = pi: F_d = 0.005 - 0.9 * 1.44 < 0, so every impact at +D rebounds
-    args, _ = _impact_arguments(CASE4)
     t = math.pi / CASE4.omega
     e = CASE4.restitution
-    v_new, mode, outcome, kind, _ = _call_boundary_impact(args, t, 1e-10, +1.0, chatter_velocity=1e-9)
+    v_new, mode, outcome, kind, _ = _call_boundary_impact(CASE4, t, 1e-10, +1.0, chatter_velocity=1e-9)
     assert (outcome, mode, kind, v_new) == (K.STICK, K.SURFACE, SURFACE_KIND, 0.0)
     cv = 1e-4
     v = 1.0001 * cv / e                     # just above the threshold: rebounds
-    v_new, mode, outcome, _, _ = _call_boundary_impact(args, t, v, +1.0, chatter_velocity=cv)
+    v_new, mode, outcome, _, _ = _call_boundary_impact(CASE4, t, v, +1.0, chatter_velocity=cv)
     assert (outcome, mode) == (K.REBOUND, K.DISENGAGED) and v_new == -e * v
     v = 0.9999 * cv / e                     # just below: sticks
-    v_new, mode, outcome, _, _ = _call_boundary_impact(args, t, v, +1.0, chatter_velocity=cv)
+    v_new, mode, outcome, _, _ = _call_boundary_impact(CASE4, t, v, +1.0, chatter_velocity=cv)
     assert (outcome, mode, v_new) == (K.STICK, K.SURFACE, 0.0)
     # a fast rebound at t = 0 with a large chatter velocity sticks too
-    args, _ = _impact_arguments(CASE1)
-    v_new, mode, outcome, _, _ = _call_boundary_impact(args, 0.0, 2.0, +1.0, chatter_velocity=10.0)
+    v_new, mode, outcome, _, _ = _call_boundary_impact(CASE1, 0.0, 2.0, +1.0, chatter_velocity=10.0)
     assert (outcome, mode, v_new) == (K.STICK, K.SURFACE, 0.0)
 
 
@@ -294,29 +309,28 @@ def test_restitution_at_every_boundary_rebound(params, min_flights):
 
 
 # --------------------------------------------------------------------------- chatter
-# The paper's printed back-boundary inequality rebounds *small* impacts (F_max < F_k),
-# so when the excitation presses the teeth towards the back flank (F_d = F + eps omega^2
-# cos(omega tau) < 0 for about half of every period when eps omega^2 >> F) the teeth
-# chatter at -D like a bouncing ball. These three cases chatter every one or two periods
-# in their steady state (measured 6 / 15 / 29 sticks in 30 periods, the same when the
-# contact damping is changed by 0.1 %, so the chatter does not hinge on fine details).
-CHATTER = [DimensionlessParameters(load=0.005, omega=0.2, damping=0.5, error=3.0, restitution=0.7),
-           DimensionlessParameters(load=0.0, omega=0.2, damping=0.5, error=6.0, restitution=0.7),
-           DimensionlessParameters(load=0.0, omega=0.1, damping=0.9, error=6.0, restitution=0.95)]
-PAPER_RULE = ImpactModel(boundary_rule=BoundaryRule.PAPER, damping_in_backlash=False)
+# The classical impact oscillator's law (always x' -> -e x') with a mean load pressing the
+# teeth towards +D and an excitation that reverses the force for part of every period: the
+# teeth leave the tooth surface, fly, and come back bouncing like a ball on a table, with
+# rebound speeds falling by e, until the chatter ends in contact. These three cases chatter
+# every period (measured 28 / 28 / 25 sticks in 30 periods).
+CHATTER = [DimensionlessParameters(load=0.1, omega=0.2, damping=0.5, error=3.0, restitution=0.7),
+           DimensionlessParameters(load=0.1, omega=0.2, damping=0.5, error=6.0, restitution=0.7),
+           DimensionlessParameters(load=0.1, omega=0.2, damping=0.1, error=3.0, restitution=0.7)]
+REBOUND_LAW = ImpactModel(boundary_law=BoundaryLaw.REBOUND, damping_in_backlash=False)
 
 
-@pytest.mark.parametrize("params", CHATTER, ids=["F0.005-e0.7", "F0-e0.7", "F0-e0.95"])
+@pytest.mark.parametrize("params", CHATTER, ids=["eps3", "eps6", "xi0.1"])
 def test_chattering_ends_in_contact(params):
     """With chatter_velocity 1e-6 every chatter ends: each stick closes a run of
     back-boundary rebounds in which (closed-form free flight from (-D, -e v_in)) every
     return lands on -D (abs 1e-8; measured 1e-9) with the logged next v_in (rel 1e-6;
     measured 2e-8), the speeds fall (ratio < 1), the stick happens at the first impact
     with e |v_in| <= chatter_velocity, and the run finishes far inside the step budget.
-    Measured runs of 27-29 (e 0.7) and 192 (e 0.95) rebounds, 9000-18300 steps."""
+    Measured: 25-28 sticks, runs of at most 43-48 rebounds, 8,000-12,600 steps."""
     cv = 1e-6
     budget = 500_000
-    tr = simulate(PAPER_RULE, params, periods=30, transient=0,
+    tr = simulate(REBOUND_LAW, params, periods=30, transient=0,
                   integration=Integration(chatter_velocity=cv, max_steps=budget))
     assert tr.status is Status.OK
     assert tr.counts["chatter_sticks"] >= 3
@@ -330,26 +344,27 @@ def test_chattering_ends_in_contact(params):
     assert len(sticks) == tr.counts["chatter_sticks"]
     d, e = params.backlash, params.restitution
     for s in sticks:
-        assert kind[s] == BACK_KIND and e * abs(v_in[s]) <= cv
-        j = s
-        while j > 0 and outcome[j - 1] == K.REBOUND and kind[j - 1] == kind[s]:
+        assert kind[s] == SURFACE_KIND and e * abs(v_in[s]) <= cv
+        j = s                                       # the chatter: the falling run of rebounds before the stick
+        while j > 0 and outcome[j - 1] == K.REBOUND and kind[j - 1] == kind[s] and abs(v_in[j - 1]) > abs(v_in[j]):
             j -= 1
         assert s - j >= 10                          # a real chatter, not a single bounce
         assert np.all(e * np.abs(v_in[j:s]) > cv)   # every earlier one rebounded above the threshold
-        assert np.all(np.abs(v_in[j + 1:s + 1]) < np.abs(v_in[j:s]))
+        # a ball bouncing under a slowly varying force returns as fast as it left: v_in(i+1) = e v_in(i)
+        np.testing.assert_allclose(np.abs(v_in[s - 9:s + 1]) / (e * np.abs(v_in[s - 10:s])), 1.0, atol=0.02)
         for i in range(j, s):
-            x, v = _free_flight(params, t[i], -d, -e * v_in[i])
-            assert x(t[i + 1]) == pytest.approx(-d, abs=1e-8)
+            x, v = _free_flight(params, t[i], d, -e * v_in[i])
+            assert x(t[i + 1]) == pytest.approx(d, abs=1e-8)
             assert v(t[i + 1]) == pytest.approx(v_in[i + 1], rel=1e-6)
 
 
 def test_chattering_ends_with_default_chatter_velocity():
-    """Same chatter with the default Integration (chatter_velocity 1e-9). At rebound
-    speeds of a few 1e-9 the flight's apex v^2 / (2 |F_d|) is below ulp(D) = 2.2e-16, the
-    located return time is round-off, and the computed return speed no longer falls:
-    measured, |v_in| locks at 4.26e-9 (ratio 1.0 instead of 0.7), about 2e5 rebounds per
-    2e5 steps, MAX_STEPS at any budget up to the default 2e7 (28 s)."""
-    tr = simulate(PAPER_RULE, CHATTER[0], periods=20, transient=0, integration=Integration(max_steps=300_000))
+    """Same chatter with the default Integration (chatter_velocity 1e-9): below rebound
+    speeds where the flight's apex v^2 / (2 |F_d|) is lost in the rounding of x = D the
+    kernel's rounding floor ends the chatter (``_boundary_impact``). Measured 18 sticks in
+    20 periods, 7,943 steps; without the floor the return speed locks at a few 1e-9 and the
+    run exhausts any budget (measured before the floor: MAX_STEPS at 2e7 steps)."""
+    tr = simulate(REBOUND_LAW, CHATTER[0], periods=20, transient=0, integration=Integration(max_steps=300_000))
     assert tr.status is Status.OK
     assert tr.counts["chatter_sticks"] >= 1
     assert tr.counts["max_consecutive_boundary_impacts"] < 1000
@@ -451,6 +466,13 @@ def test_every_corner_of_the_parameter_box_integrates(model):
     names = ("load", "omega", "damping", "error", "backlash", "restitution")
     for values in CORNERS:
         p = DimensionlessParameters(**dict(zip(names, values)))
+        if isinstance(model, ImpactModel) and p.restitution < 1e-3:
+            # at e = 1e-6 a switching impact would last 220-280 mesh periods (duration ~ 1 / e):
+            # no isolated impact any more, which the model refuses to read as one
+            with pytest.raises(InvalidParameter) as info:
+                simulate(model, p, periods=3, transient=3)
+            assert info.value.field == "restitution" and "mesh periods" in str(info.value)
+            continue
         tr = simulate(model, p, periods=3, transient=3, integration=Integration(max_steps=500_000))
         lossless = p.damping == 0 and p.restitution == 1
         assert tr.status is Status.OK or (lossless and tr.status is Status.MAX_STEPS), (values, tr.status)

@@ -540,10 +540,6 @@ def _integration(rtol: float):
     return Integration(rtol=rtol, atol=rtol * 1e-2)
 
 
-def _choice(value) -> str | None:
-    return None if value is None else value.value
-
-
 @app.command()
 @_user_errors
 def simulate(model: Annotated[ModelChoice, typer.Option(help="impact (with tooth meshing impacts) or impact-free")] = ModelChoice.IMPACT,
@@ -661,7 +657,7 @@ def bifurcation(model: Annotated[ModelsChoice, typer.Option(help="impact, impact
     directions = 2 if continuation is ContinuationChoice.BOTH else 1
     with _Bar(num * directions * len(models), f"bifurcation over {vary.value}", as_json) as advance:
         results = bifurcation_run(models, base, vary.value, values, out=out_target, transient=transient,
-                                  samples=samples, lyapunov=lyapunov, continuation=_choice(continuation),
+                                  samples=samples, lyapunov=lyapunov, continuation=continuation and continuation.value,
                                   executor=executor, progress=advance, x0=origin, integration=_integration(rtol))
     payload = {"vary": vary.value, "values": values.tolist(),
                "models": {name: [r.record() for r in runs] for name, runs in results.items()}}

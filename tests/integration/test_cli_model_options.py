@@ -107,3 +107,29 @@ def test_bad_model_options_are_one_line_naming_the_option(runner, tmp_path, comm
     out = tmp_path / "never.nc"
     assert_user_error(run(runner, *command, *args, "--out", out, "--json"), mention)
     assert not out.exists()
+
+
+#: Case 2 of the paper (F 0.08, xi 0.5, eps 0.12), short: boundary impacts on the tooth
+#: surface in every period, so that every reading of the impact model shows.
+CASE2 = ("simulate", "--load", "0.08", "--damping", "0.5", "--periods", "3", "--transient", "20")
+
+
+@pytest.fixture(scope="module")
+def case2_default(runner):
+    return ok_json(runner, *CASE2)
+
+
+@pytest.mark.parametrize("flag", [
+    ("--boundary-law", "rebound"), ("--boundary-law", "absorb"), ("--boundary-law", "paper"),
+    ("--damping-rule", "per-pair"), ("--damping-rule", "uniform"), ("--boundary-restitution", "0.7"),
+    ("--no-damping-in-backlash",), ("--no-switching",), ("--law", "flores"),
+    pytest.param(("--pulse-time", "model"), marks=pytest.mark.xfail(
+        strict=True, reason="ImpactModel.pulse_widths calls scales() with 1.0 as the half backlash in metres")),
+], ids=" ".join)
+def test_every_reading_of_the_impact_model_reaches_the_integration(runner, case2_default, flag):
+    """Each flag changes the trajectory of Case 2 (the state after 23 periods), so the
+    option reaches the kernel; what it should change is docs/model.md's and the kernel
+    tests' business."""
+    data = ok_json(runner, *CASE2, *flag)
+    assert data["boundary_impacts"]["total"]["surface"] > 0
+    assert data["last_state"] != pytest.approx(case2_default["last_state"], rel=1e-9, abs=1e-12)

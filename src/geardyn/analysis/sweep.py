@@ -2,8 +2,10 @@
 
 For every value the model is integrated through ``transient`` mesh periods and then
 ``samples`` periods whose Poincare points (stroboscopic at the mesh period) are kept,
-with the detected period, optionally the top Lyapunov exponent, the status and the
-boundary impacts per period. Values are handled in chunks, one task per chunk, on
+with the detected period, optionally the top Lyapunov exponent (from the tangent carried
+in the same kernel run: variational equations with saltation matrices, which agree with
+the two-trajectory method of :func:`~geardyn.analysis.lyapunov.top_lyapunov`; see its
+tests), the status and the boundary impacts per period. Values are handled in chunks, one task per chunk, on
 ``executor``: None (this process), an int (that many local processes) or any
 ``concurrent.futures.Executor`` (for example a Dask ``Client.get_executor()``). The
 result does not depend on the executor. With ``continuation`` the values are followed
@@ -26,7 +28,6 @@ from pathlib import Path
 import numpy as np
 
 from geardyn.analysis.classify import classify
-from geardyn.analysis.lyapunov import top_lyapunov
 from geardyn.analysis.store import ChunkStore, chunk_folder
 from geardyn.analysis.summary import ROW_FIELDS, SweepRow, TrajectorySummary, summarize
 from geardyn.dynamics.codes import StartState, Status
@@ -88,22 +89,21 @@ def _exponents(tle: np.ndarray) -> list:
     return np.where(np.isfinite(tle), tle, None).tolist()
 
 
-def _exponent(model: Model, tr: Trajectory, integration: Integration) -> float | None:
-    """The top Lyapunov exponent over the sampled periods of ``tr`` (Benettin, from its
-    first sampled state); None for a failed run (a failed point is data: its status)."""
-    if tr.status != Status.OK:
+def _exponent(tr: Trajectory) -> float | None:
+    """The top Lyapunov exponent over the sampled periods of ``tr``, from the tangent
+    carried in the same kernel run (variational equations with saltation matrices); None
+    for a failed run (a failed point is data: its status)."""
+    if tr.status != Status.OK or tr.exponents is None or not math.isfinite(tr.exponents[0]):
         return None
-    tle, _ = top_lyapunov(model, tr.params, periods=tr.periods, transient=0, x0=tuple(tr.poincare[tr.transient]),
-                          integration=integration)
-    return tle
+    return tr.exponents[0]
 
 
 def _one(model: Model, params: DimensionlessParameters, x0, transient: int, samples: int, lyapunov: bool,
          integration: Integration) -> TrajectorySummary:
     """The summary of one value of a sweep, its exponent with ``lyapunov``."""
     tr = simulate(model, params, periods=samples, transient=transient, x0=_start(model, params, x0),
-                  integration=dataclasses.replace(integration, samples_per_period=STATE_SAMPLES))
-    return summarize(model, tr, _exponent(model, tr, integration) if lyapunov else None)
+                  integration=dataclasses.replace(integration, samples_per_period=STATE_SAMPLES), lyapunov=lyapunov)
+    return summarize(model, tr, _exponent(tr) if lyapunov else None)
 
 
 def _start(model: Model, params: DimensionlessParameters, x0) -> tuple[float, float]:

@@ -37,7 +37,14 @@ import math
 import numpy as np
 
 from geardyn.dynamics._jit import jit, kernel, kernel_inline
-from geardyn.dynamics.codes import BoundaryLaw, Contact, ImpactKind, ModelKind, Outcome, Status
+from geardyn.dynamics.codes import (
+    BoundaryLaw,
+    Contact,
+    ImpactKind,
+    ModelKind,
+    Outcome,
+    Status,
+)
 
 # the codes of geardyn.dynamics.codes as plain ints (compile-time constants for numba)
 OK, MAX_STEPS, DIVERGED, STEP_UNDERFLOW = (int(c) for c in Status)
@@ -607,8 +614,7 @@ def integrate(model, table, pulses, events, state, run, out, work):
     periods, transient, samples_per_period, _, _, max_steps, chatter_velocity, fixed_steps, restart, tangent = run
     _, _, _, _, poincare, poincare_mode, log, counts, event_counts, growth, sums = out
     active, kx, kv = work
-    omega, backlash = model[M_OMEGA], model[M_BACKLASH]
-    period = 2.0 * math.pi / omega
+    period = 2.0 * math.pi / model[M_OMEGA]
     first_step = period / (fixed_steps if fixed_steps > 0 else FIRST_STEPS)
     # tangent matrix [[p11, p12], [p21, p22]] (columns: the two tangent vectors)
     p11, p21, p12, p22 = 1.0, 0.0, 0.0, 1.0
@@ -649,7 +655,7 @@ def integrate(model, table, pulses, events, state, run, out, work):
                 if truncated:
                     hs = tb - t
                 x1, v1, err = _step(t, x, v, a0, hs, mode, seg, model, table, pulses, active, run, counts)
-                if not (err == err) or abs(x1) > DIVERGED_X:
+                if math.isnan(err) or abs(x1) > DIVERGED_X:
                     status = DIVERGED
                     break
                 if err > 1.0:

@@ -27,6 +27,7 @@ entering pair's parts) and a list of pulse rows.
 from __future__ import annotations
 
 import enum
+import itertools
 import math
 from dataclasses import dataclass, field
 from functools import cache
@@ -34,11 +35,18 @@ from functools import cache
 import numpy as np
 from numpy.polynomial import chebyshev
 
+from geardyn.dynamics.codes import (
+    BoundaryLaw,
+    DampingRule,
+    ImpactKind,
+    ModelKind,
+    PulseTime,
+    StartState,
+)
 from geardyn.dynamics.tables import PhaseTable, tabulate
 from geardyn.parameters.dimensionless import DimensionlessParameters, scales
 from geardyn.parameters.paper import PAPER_POWER_W, PAPER_SPEEDS_RPM, table1_pair
 from geardyn.physics.contact import CONTACT_RANGES, HysteresisLaw
-from geardyn.dynamics.codes import BoundaryLaw, DampingRule, ImpactKind, ModelKind, PulseTime, StartState
 from geardyn.physics.errors import InvalidParameter
 from geardyn.physics.friction import contact_conditions
 from geardyn.physics.gear import GearPair
@@ -47,7 +55,6 @@ from geardyn.physics.mesh_stiffness import mesh_stiffness, stiffness_at
 from geardyn.physics.meshing import MeshGeometry
 from geardyn.physics.operating import OperatingPoint
 from geardyn.physics.switching import SWITCHES, SwitchingReading, switching_impacts
-
 
 
 class StiffnessModel(str, enum.Enum):
@@ -107,7 +114,7 @@ def kbar_series(ex: MeshExcitation) -> tuple[np.ndarray, tuple[np.ndarray, ...]]
     breaks = np.array(phase_breaks(ex))
     nodes = np.cos(np.pi * (np.arange(TVMS_DEGREE + 1) + 0.5) / (TVMS_DEGREE + 1))
     series = tuple(chebyshev.chebfit(nodes, _kbar_exact(ex, a + (nodes + 1.0) * (b - a) / 2.0), TVMS_DEGREE)
-                   for a, b in zip(breaks[:-1], breaks[1:]))
+                   for a, b in itertools.pairwise(breaks))
     return breaks, series
 
 

@@ -55,7 +55,9 @@ class Trajectory:
     in contact: 0 disengaged, 1 single, 2 double), ``force`` (n, 2: the meshing forces of
     the entering and leaving pair) at the samples of the sampled periods; ``poincare`` (periods + 1, 2) the state at every period start and
     ``poincare_contact`` its mode; ``impacts`` the impact log as a dict of arrays (time,
-    kind, velocity, force, outcome); ``status``; ``counts`` of steps and impacts.
+    kind, velocity, force, outcome); ``status``; ``counts`` of steps and impacts;
+    ``exponents`` (lambda1, lambda2) per unit tau over the sampled periods when asked for
+    (NaN when no sampled period was completed).
     """
 
     model: str
@@ -74,6 +76,7 @@ class Trajectory:
     status: Status
     counts: dict[str, int]
     options: dict = field(default_factory=dict)
+    exponents: tuple[float, float] | None = None
 
     @property
     def sampled_poincare(self) -> np.ndarray:
@@ -93,14 +96,24 @@ def check_state(x0) -> tuple[float, float]:
 
 
 def simulate(model: Model, params: DimensionlessParameters, periods: int = 100, transient: int = 300,
-             x0: tuple[float, float] = (0.0, 0.0), integration: Integration = Integration()) -> Trajectory:
+             x0: tuple[float, float] = (0.0, 0.0), integration: Integration = Integration(),
+             lyapunov: bool = False) -> Trajectory:
     """Integrate ``transient`` + ``periods`` mesh periods of ``model`` from x0 = (x, v) at
-    tau = 0 (the mesh-in of the entering pair); samples only the last ``periods``."""
+    tau = 0 (the mesh-in of the entering pair); samples only the last ``periods``. With
+    ``lyapunov`` the same run also carries the tangent matrix over the sampled periods
+    (variational equations with saltation matrices, :mod:`geardyn.analysis.lyapunov`) and
+    ``Trajectory.exponents`` holds both Lyapunov exponents; the trajectory is the same bit
+    for bit."""
     periods = check_count("periods", periods, 1, 10**6)
     transient = check_count("transient", transient, 0)
     x_start, v_start = check_state(x0)
     run = run_kernel(model.kernel_arguments(params), (x_start, v_start), periods, transient, integration,
-                     integration.samples_per_period, integration.log_capacity)
+                     integration.samples_per_period, integration.log_capacity, tangent=bool(lyapunov))
+    exponents = None
+    if lyapunov:
+        elapsed = run.growth.shape[0] * params.period
+        exponents = (tuple(float(g) for g in run.growth.sum(axis=0) / elapsed) if elapsed
+                     else (math.nan, math.nan))
     log, counts = run.log, run.counts
     impacts = {"time": log[:, 0], "kind": log[:, 1].astype(np.int64), "velocity": log[:, 2],
                "force": log[:, 3], "outcome": log[:, 4].astype(np.int64)}
@@ -114,4 +127,4 @@ def simulate(model: Model, params: DimensionlessParameters, periods: int = 100, 
                 "impacts_logged": len(log), "impacts": int(counts[K.C_LOG]),
                 "max_consecutive_boundary_impacts": int(counts[K.C_MAX_RUN]),
                 "chatter_sticks": int(counts[K.C_STICKS]), "evaluations": int(counts[K.C_EVALS])},
-        options={"integration": integration, "kinds": tuple(k.label for k in ImpactKind)})
+        options={"integration": integration, "kinds": tuple(k.label for k in ImpactKind)}, exponents=exponents)

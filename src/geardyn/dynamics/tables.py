@@ -17,6 +17,7 @@ are evaluated together at every stage of a step.
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass
 
 import numpy as np
@@ -79,7 +80,7 @@ def tabulate(breaks, functions) -> PhaseTable:
     breaks = np.asarray(breaks, dtype=float)
     scale = np.maximum(np.max(np.abs(functions(np.linspace(0.0, 1.0, 257)[1:-1])), axis=1), 1e-300)
     parts = []
-    for a, b in zip(breaks[:-1], breaks[1:]):
+    for a, b in itertools.pairwise(breaks):
         count = 1
         while True:
             coef = _fit(functions, a, b, count)

@@ -162,7 +162,6 @@ def _no_work(*args, **kwargs):
         "workers-2"])
 def test_invalid_input_raises_before_any_work(monkeypatch, vary, values, kwargs):
     monkeypatch.setattr(sweep_module, "simulate", _no_work)
-    monkeypatch.setattr(sweep_module, "top_lyapunov", _no_work)
     with pytest.raises(InvalidParameter):
         sweep(MODEL, BASE, vary, values, transient=5, samples=5, **kwargs)
 
@@ -211,8 +210,9 @@ def test_a_sweep_row_is_what_its_simulation_gives(load, error, damping, back):
     Poincare points of the sampled periods, the boundary impacts of the sampled periods per
     period, the share of them whose mesh phase tau / T mod 1 lies in the double-tooth zone
     [0, eps_alpha - 1), the meshing-state fractions of the samples, and the top Lyapunov
-    exponent of top_lyapunov over the sampled periods from the first sampled state. At
-    two operating points, the second with tooth-back impacts as well."""
+    exponent of the tangent carried over the sampled periods (simulate(lyapunov=True)),
+    within 1e-3 of top_lyapunov's two trajectories from the first sampled state. At two
+    operating points, the second with tooth-back impacts as well."""
     from geardyn.analysis.lyapunov import top_lyapunov
     from geardyn.dynamics import _kernels as K
     from geardyn.dynamics.simulate import Integration, simulate
@@ -236,9 +236,16 @@ def test_a_sweep_row_is_what_its_simulation_gives(load, error, damping, back):
     assert row.double_zone_share[0] == share
     modes = [np.mean(tr.contact == c) for c in Contact]
     np.testing.assert_array_equal(row.state_fractions[0], modes)
+    # the exponent: the tangent of the same kernel run, on the same trajectory bit for bit
+    carried = simulate(model, base, periods=samples, transient=transient, lyapunov=True,
+                       integration=dataclasses.replace(settings, samples_per_period=16))
+    np.testing.assert_array_equal(carried.poincare, tr.poincare)
+    assert row.tle[0] == carried.exponents[0]
+    # ... which the two-trajectory method confirms (measured over these 24 periods: 5e-5 relative
+    # on the chaotic first value, 3e-8 on the contracting second)
     tle, _ = top_lyapunov(model, base, periods=samples, transient=0, x0=tuple(tr.poincare[transient]),
                           integration=settings)
-    assert row.tle[0] == tle
+    assert row.tle[0] == pytest.approx(tle, rel=1e-3)
 
 
 def test_axis_is_num_evenly_spaced_values_checked():

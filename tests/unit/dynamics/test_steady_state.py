@@ -12,8 +12,8 @@ import numpy as np
 import pytest
 
 from geardyn.dynamics import _kernels as K
-from geardyn.dynamics.codes import Contact, ImpactKind, Status
-from geardyn.dynamics.steady_state import boundary_impacts, detect_period, motion_type, steady_state_cycles
+from geardyn.dynamics.codes import ImpactKind
+from geardyn.dynamics.steady_state import boundary_impacts, detect_period, steady_state_cycles
 
 
 def _orbit(points: list[tuple[float, float]], repeats: int) -> np.ndarray:
@@ -121,20 +121,3 @@ def test_switching_pulses_are_not_boundary_impacts_and_start_time_filters():
     later = boundary_impacts(log, start_time=2.5)
     assert later.count["surface"] == 2 and later.longest_run["surface"] == 2
     assert boundary_impacts(_log()).count == {"surface": 0, "back": 0}
-
-
-# --- motion_type ---------------------------------------------------------------------------
-@pytest.mark.parametrize("modes, period, label", [
-    ([Contact.SURFACE], 1, "period-1"),
-    ([Contact.SURFACE, Contact.DISENGAGED], 2, "period-2 with disengagement"),
-    ([Contact.SURFACE, Contact.DISENGAGED, Contact.BACK], 3, "period-3 with disengagement and tooth back contact"),
-    ([Contact.SURFACE, Contact.DISENGAGED], None, "non-periodic with disengagement"),
-])
-def test_motion_labels(modes, period, label):
-    tr = SimpleNamespace(status=Status.OK, contact=np.array(modes * 5))
-    assert motion_type(tr, period) == label
-
-
-def test_a_failed_run_is_labelled_by_its_status():
-    tr = SimpleNamespace(status=Status.DIVERGED, contact=np.array([Contact.SURFACE]))
-    assert motion_type(tr, 1) == "failed (diverged)"

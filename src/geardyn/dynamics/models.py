@@ -44,7 +44,7 @@ from geardyn.dynamics.codes import (
     StartState,
 )
 from geardyn.dynamics.tables import PhaseTable, tabulate
-from geardyn.parameters.dimensionless import DimensionlessParameters, scales
+from geardyn.parameters.dimensionless import SI_RANGES, DimensionlessParameters, scales
 from geardyn.parameters.paper import PAPER_POWER_W, PAPER_SPEEDS_RPM, table1_pair
 from geardyn.physics.contact import CONTACT_RANGES, HysteresisLaw
 from geardyn.physics.errors import InvalidParameter
@@ -326,7 +326,8 @@ class ImpactModel:
         pair = self.excitation.pair
         if self.pulse_time is PulseTime.REFERENCE:
             return pulses[:, 1] / MeshGeometry(pair).mesh_period(self.excitation.reference.speed_rpm)
-        omega_n = scales(pair, 1.0, self.excitation.coupling).natural_frequency
+        # omega_n = sqrt(k_m / m_e) does not depend on the half backlash: any admissible one will do
+        omega_n = scales(pair, SI_RANGES["half_backlash"].low, self.excitation.coupling).natural_frequency
         return pulses[:, 1] * omega_n / p.period
 
     def kernel_arguments(self, p: DimensionlessParameters) -> KernelArguments:

@@ -14,20 +14,35 @@ Measures, in one process and after warming numba up (compile / cache load exclud
     periods and tolerance;
 (d) the impact-free model with the TVMS stiffness, same periods and tolerance;
 
+(e) the machine yardstick, ``bench/yardstick.c`` (compiled here with the system's C
+    compiler): a plain fixed-step C RK4 of the impact-free square-wave model with its kinks
+    located, 500 steps per period, the same 400 periods;
+
 and prints medians, ms per trajectory, kernel steps, the ratios and one line per target:
-solve_ivp / kernel >= 250, impact / impact-free (TVMS, the same stiffness) <= 2.
+solve_ivp / kernel >= 250, impact / impact-free (TVMS, the same stiffness) <= 2, and the
+times per step of issue 11 (impact model with TVMS <= 250 ns, impact-free square <= 120
+ns on the machine where the yardstick took 20.7 ns per step), checked as multiples of
+the yardstick measured in the same run (<= 12.1 and <= 5.8 times its time per step),
+with the CPU share of the process.
 """
 
 from __future__ import annotations
 
 import argparse
+import ctypes
+import os
+import shutil
 import statistics
+import subprocess
 import sys
+import tempfile
 import time
 import warnings
+from pathlib import Path
 
 import numpy as np
 
+from geardyn.dynamics.codes import Status
 from geardyn.dynamics.models import (
     ImpactFreeModel,
     ImpactModel,
@@ -35,7 +50,6 @@ from geardyn.dynamics.models import (
     StiffnessModel,
 )
 from geardyn.dynamics.reference import reference_poincare
-from geardyn.dynamics.codes import Status
 from geardyn.dynamics.simulate import Integration, simulate
 from geardyn.parameters.dimensionless import DimensionlessParameters
 from geardyn.physics.errors import GeardynWarning
@@ -45,6 +59,43 @@ TRANSIENT, SAMPLED = 300, 100
 ACCURACY = 1e-7
 RTOL_CANDIDATES = (1e-12, 3e-12, 1e-11, 3e-11, 1e-10, 3e-10, 1e-9, 3e-9, 1e-8, 3e-8, 1e-7, 3e-7, 1e-6)
 TARGET_SPEEDUP, TARGET_IMPACT_RATIO = 250.0, 2.0
+#: issue 11: ns per step of the impact model with TVMS and of the impact-free square model,
+#: on the machine where the C yardstick took YARDSTICK_NS per step
+TARGET_IMPACT_NS, TARGET_SQUARE_NS, YARDSTICK_NS = 250.0, 120.0, 20.7
+YARDSTICK_STEPS = 500
+
+
+def yardstick(repeats: int):
+    """(median ns per step, CPU share) of bench/yardstick.c on Case 1's square-wave model,
+    or None without a C compiler."""
+    compiler = shutil.which(os.environ.get("CC", "cc")) or shutil.which("gcc")
+    if compiler is None:
+        return None
+    with tempfile.TemporaryDirectory() as tmp:
+        library = Path(tmp) / "yardstick.so"
+        subprocess.run([compiler, "-O2", "-shared", "-fPIC", "-o", str(library),
+                        str(Path(__file__).with_name("yardstick.c")), "-lm"], check=True)
+        c = ctypes.CDLL(str(library))
+    c.yardstick.restype = ctypes.c_long
+    c.yardstick.argtypes = [ctypes.c_double] * 8 + [ctypes.c_long] * 2 + [ctypes.c_double] * 2 + [
+        ctypes.POINTER(ctypes.c_double)]
+    f = square_fraction()
+    single = 1.0 / (f * 1.7 + 1.0 - f)
+    out = (ctypes.c_double * 2)()
+    p = CASE1
+
+    def call():
+        return c.yardstick(p.load, p.omega, p.damping, p.error, p.backlash, f, 1.7 * single, single,
+                           TRANSIENT + SAMPLED, YARDSTICK_STEPS, 0.0, 0.0, out)
+
+    cpu0, wall0 = time.process_time(), time.perf_counter()
+    med, _, steps = timed(call, repeats)
+    share = (time.process_time() - cpu0) / (time.perf_counter() - wall0)
+    return med / steps * 1e9, share
+
+
+def square_fraction() -> float:
+    return MeshExcitation(stiffness=StiffnessModel.SQUARE).double_zone_fraction
 
 
 def integration(rtol: float) -> Integration:
@@ -122,12 +173,15 @@ def main(argv=None) -> int:
     print(f"  chosen rtol = {chosen:g}")
 
     rows = {}
+    cpu0, wall0 = time.process_time(), time.perf_counter()
     for key, label, model in (("a", "(a) kernel, impact-free, square wave", square),
                               ("c", "(c) kernel, impact model (TVMS, friction, pulses)", impact),
                               ("d", "(d) kernel, impact-free, TVMS", tvms)):
         med, times, tr = timed(lambda m=model: run(m, chosen), repeats)
         assert tr.status is Status.OK, (label, tr.status)
         rows[key] = (label, med, times, tr)
+    share = (time.process_time() - cpu0) / (time.perf_counter() - wall0)
+    stick = yardstick(repeats)
     tr_a = rows["a"][3]
     dev_all, dev_sampled = deviation(tr_a, ref)
 
@@ -160,6 +214,20 @@ def main(argv=None) -> int:
           f"({speedup:.1f})")
     print(f"TARGET impact / impact-free <= {TARGET_IMPACT_RATIO:g} : "
           f"{'PASS' if impact_ratio <= TARGET_IMPACT_RATIO else 'FAIL'} ({impact_ratio:.2f})")
+    ns = {key: rows[key][1] / rows[key][3].counts["steps"] * 1e9 for key in ("a", "c")}
+    print(f"\nCPU share of the kernel timings: {share:.0%} (well below 100 %: the machine was shared)")
+    if stick is None:
+        print("yardstick: no C compiler (cc / gcc) found; the per-step targets are not checked")
+        return 0
+    stick_ns, stick_share = stick
+    print(f"(e) yardstick bench/yardstick.c (fixed-step C RK4, impact-free square, {YARDSTICK_STEPS} steps per period): "
+          f"{stick_ns:.1f} ns per step, CPU share {stick_share:.0%}")
+    for key, label, target in (("c", "impact model, TVMS", TARGET_IMPACT_NS), ("a", "impact-free square", TARGET_SQUARE_NS)):
+        limit = target / YARDSTICK_NS
+        ratio = ns[key] / stick_ns
+        print(f"TARGET {label} per step <= {target:g} ns at a {YARDSTICK_NS} ns yardstick, i.e. <= {limit:.2f} "
+              f"yardsticks : {'PASS' if ratio <= limit else 'FAIL'} ({ns[key]:.0f} ns = {ratio:.2f} yardsticks, "
+              f"{ratio * YARDSTICK_NS:.0f} ns at the issue's machine speed)")
     return 0
 
 

@@ -26,6 +26,13 @@ speedup of 2 processes over 1, Dask against the 2 local processes, the time of a
 linearly) and one line per target:
 speedup 2 vs 1 >= 1.8, Dask within 15 % of the local 2 workers, 1000 values with 2
 workers < 60 s (the goal, < 10 s, printed as GOAL).
+
+``--baseline-src DIR`` (a checkout of an earlier geardyn, e.g. a git worktree of the commit
+before issue 11) also times, in fresh processes interleaved with the same for this
+checkout, the serial sweep of the first 100 values with each geardyn, and prints the
+speedup and issue 11's target as a ratio: the 1000-value diagram (14.2 s with 2 workers
+before issue 11 on the machine it was measured on) under 6 s, i.e. a speedup >= 2.37
+(goal 3 s: >= 4.73).
 """
 
 from __future__ import annotations
@@ -33,10 +40,12 @@ from __future__ import annotations
 import argparse
 import os
 import statistics
+import subprocess
 import sys
 import time
 import warnings
 from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
 
 import numpy as np
 
@@ -51,6 +60,55 @@ WORKERS = 2
 TRANSIENT, SAMPLES = 300, 100
 OMEGA = (0.5, 2.5)
 TARGET_SPEEDUP, TARGET_DASK, TARGET_1000_S, GOAL_1000_S = 1.8, 0.15, 60.0, 10.0
+#: issue 11: the 1000-value diagram took BEFORE_11_S with 2 workers before it; target and goal
+BEFORE_11_S, TARGET_11_S, GOAL_11_S = 14.2, 6.0, 3.0
+BASELINE_VALUES, BASELINE_REPEATS = 100, 3
+_SERIAL = """
+import sys, time, warnings
+import numpy as np
+warnings.simplefilter("ignore")
+from geardyn.analysis.sweep import sweep
+from geardyn.dynamics.models import ImpactModel
+from geardyn.parameters.dimensionless import DimensionlessParameters
+base = DimensionlessParameters(load=0.1, omega=1.2, damping=0.15, error=0.2, backlash=1.0, restitution=float(sys.argv[1]))
+values = np.linspace({lo}, {hi}, {num})[:{count}]
+sweep(ImpactModel(), base, "omega", values[:2], transient=3, samples=3, lyapunov=True)
+t0 = time.perf_counter()
+sweep(ImpactModel(), base, "omega", values, transient={transient}, samples={samples}, lyapunov=True)
+print((time.perf_counter() - t0) / values.size)
+"""
+
+
+def serial_per_value(src: str | None, num: int, restitution: float) -> float:
+    """Seconds per value of a serial sweep of the first BASELINE_VALUES values, in a fresh
+    process importing geardyn from ``src``/src (None: this checkout)."""
+    env = dict(os.environ)
+    env["PYTHONPATH"] = str(Path(src, "src") if src else Path(__file__).resolve().parents[1] / "src")
+    script = _SERIAL.format(lo=OMEGA[0], hi=OMEGA[1], num=num, count=min(num, BASELINE_VALUES),
+                            transient=TRANSIENT, samples=SAMPLES)
+    done = subprocess.run([sys.executable, "-c", script, repr(restitution)], env=env, capture_output=True, text=True,
+                          check=True)
+    return float(done.stdout.strip().splitlines()[-1])
+
+
+def compare_baseline(src: str, num: int) -> None:
+    """The serial sweep with the geardyn of ``src`` and of this checkout, interleaved."""
+    e = base_parameters().restitution
+    before, now = [], []
+    for _ in range(BASELINE_REPEATS):
+        before.append(serial_per_value(src, num, e))
+        now.append(serial_per_value(None, num, e))
+    b, n = statistics.median(before), statistics.median(now)
+    speedup = b / n
+    print(f"\nbaseline {src}: serial sweep of the first {min(num, BASELINE_VALUES)} values, {BASELINE_REPEATS} "
+          f"interleaved runs each in a fresh process (medians): {b * 1e3:.1f} ms per value before, {n * 1e3:.1f} ms now, "
+          f"speedup {speedup:.2f}")
+    projected = BEFORE_11_S / speedup
+    print(f"TARGET issue 11: 1000 values with 2 workers under {TARGET_11_S:g} s from {BEFORE_11_S:g} s, speedup >= "
+          f"{BEFORE_11_S / TARGET_11_S:.2f} : {'PASS' if projected < TARGET_11_S else 'FAIL'} ({speedup:.2f}: "
+          f"{projected:.1f} s at the issue's machine speed)")
+    print(f"GOAL   issue 11: under {GOAL_11_S:g} s, speedup >= {BEFORE_11_S / GOAL_11_S:.2f} : "
+          f"{'PASS' if projected < GOAL_11_S else 'FAIL'} ({speedup:.2f})")
 
 
 def base_parameters() -> DimensionlessParameters:
@@ -118,6 +176,8 @@ def main(argv=None) -> int:
                         help="timed runs of each executor (1, 2 interleaved, then Dask, 2; default 1)")
     parser.add_argument("--chunk-size", type=int, default=16,
                         help="values per task (default 16, as geardyn.analysis.sweep.sweep)")
+    parser.add_argument("--baseline-src", default=None,
+                        help="a checkout of an earlier geardyn to time the serial sweep against (issue 11's target)")
     args = parser.parse_args(argv)
     if args.num < 2 or args.repeats < 1 or args.chunk_size < 1:
         parser.error("--num must be >= 2, --repeats and --chunk-size >= 1")
@@ -238,6 +298,8 @@ def main(argv=None) -> int:
     print(f"TARGET results identical on every executor : {'PASS' if identical else 'FAIL'}")
     if contended:
         print("NOTE: CPU share below 90% during the timings: the PASS / FAIL lines above are not conclusive")
+    if args.baseline_src:
+        compare_baseline(args.baseline_src, args.num)
     return 0
 
 

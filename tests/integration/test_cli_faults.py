@@ -21,6 +21,8 @@ from tests.integration.entry_point import geardyn, one_line_error, start
 #: A sweep small enough for a test, long enough to be killed while it runs.
 SWEEP = ("bifurcation", "--model", "impact", "--num", "96", "--transient", "300", "--samples", "40")
 TINY = ("bifurcation", "--model", "impact", "--num", "4", "--transient", "10", "--samples", "5")
+#: A sweep that outlasts the start of two more geardyn processes (about 10 s with the kernel of issue 11).
+LONG_SWEEP = ("bifurcation", "--model", "impact", "--num", "400", "--transient", "300", "--samples", "40", "--lyapunov")
 
 
 def _tree(folder: Path) -> set[str]:
@@ -108,9 +110,9 @@ def test_workers_end_with_a_killed_parent_and_the_rerun_resumes_and_cleans_up(tm
 
 
 def test_two_runs_on_one_output_exclude_each_other(tmp_path):
-    first = start(*SWEEP, "--out", "z.nc", cwd=tmp_path)
+    first = start(*LONG_SWEEP, "--out", "z.nc", cwd=tmp_path)
     assert _wait_for(lambda: (tmp_path / ".z.nc.lock").exists() or first.poll() is not None)
-    second = geardyn(*SWEEP, "--out", "z.nc", cwd=tmp_path, timeout=60)
+    second = geardyn(*LONG_SWEEP, "--out", "z.nc", cwd=tmp_path, timeout=60)
     other = geardyn(*TINY, "--out", "z.nc", cwd=tmp_path, timeout=60)      # a different sweep, too
     assert first.poll() is None, "the first run ended too soon: make the sweep longer"
     one_line_error(second, "z.nc", "in use by another process")

@@ -215,7 +215,8 @@ def main(argv=None) -> int:
     print(f"TARGET impact / impact-free <= {TARGET_IMPACT_RATIO:g} : "
           f"{'PASS' if impact_ratio <= TARGET_IMPACT_RATIO else 'FAIL'} ({impact_ratio:.2f})")
     ns = {key: rows[key][1] / rows[key][3].counts["steps"] * 1e9 for key in ("a", "c")}
-    print(f"\nCPU share of the kernel timings: {share:.0%} (well below 100 %: the machine was shared)")
+    print(f"\nCPU share of the kernel timings: {share:.0%}"
+          + (" (below 90 %: the machine was shared, the timings are not conclusive)" if share < 0.9 else ""))
     if stick is None:
         print("yardstick: no C compiler (cc / gcc) found; the per-step targets are not checked")
         return 0

@@ -21,8 +21,8 @@ from tests.integration.entry_point import geardyn, one_line_error, start
 #: A sweep small enough for a test, long enough to be killed while it runs.
 SWEEP = ("bifurcation", "--model", "impact", "--num", "96", "--transient", "300", "--samples", "40")
 TINY = ("bifurcation", "--model", "impact", "--num", "4", "--transient", "10", "--samples", "5")
-#: A sweep that outlasts the start of two more geardyn processes (about 10 s with the kernel of issue 11).
-LONG_SWEEP = ("bifurcation", "--model", "impact", "--num", "400", "--transient", "300", "--samples", "40", "--lyapunov")
+#: A sweep that outlasts the start of two more geardyn processes (10 to 25 s with the kernel of issue 11).
+LONG_SWEEP = ("bifurcation", "--model", "impact", "--num", "1000", "--transient", "300", "--samples", "40", "--lyapunov")
 
 
 def _tree(folder: Path) -> set[str]:

@@ -122,9 +122,7 @@ def case2_default(runner):
 @pytest.mark.parametrize("flag", [
     ("--boundary-law", "rebound"), ("--boundary-law", "absorb"), ("--boundary-law", "paper"),
     ("--damping-rule", "per-pair"), ("--damping-rule", "uniform"), ("--boundary-restitution", "0.7"),
-    ("--no-damping-in-backlash",), ("--no-switching",), ("--law", "flores"),
-    pytest.param(("--pulse-time", "model"), marks=pytest.mark.xfail(
-        strict=True, reason="ImpactModel.pulse_widths calls scales() with 1.0 as the half backlash in metres")),
+    ("--no-damping-in-backlash",), ("--no-switching",), ("--law", "flores"), ("--pulse-time", "model"),
 ], ids=" ".join)
 def test_every_reading_of_the_impact_model_reaches_the_integration(runner, case2_default, flag):
     """Each flag changes the trajectory of Case 2 (the state after 23 periods), so the

@@ -96,6 +96,8 @@ class TrajectorySummary:
             "boundary_impacts": {"total": self.impacts.count, "sampled_periods": self.sampled_impacts.count,
                                  "longest_consecutive": self.impacts.longest_run,
                                  "chatter_sticks": self.impacts.sticks,
+                                 "longest_consecutive_sampled": self.sampled_impacts.longest_run,
+                                 "chatter_sticks_sampled": self.sampled_impacts.sticks,
                                  "per_sampled_period": self.impacts_per_period,
                                  "double_zone_share": self.double_zone_share},
             "state_fractions": {c.label: float(f) for c, f in zip(Contact, self.state_fractions)},
@@ -117,6 +119,16 @@ def _double_zone_share(model: Model, tr: Trajectory, start: float) -> float:
         tr.impacts["time"] >= start)
     phase = (tr.impacts["time"][boundary] / tr.params.period) % 1.0
     return float(np.mean(phase < model.excitation.double_zone_fraction)) if phase.size else math.nan
+
+
+def top_exponent(tr: Trajectory) -> float | None:
+    """The top Lyapunov exponent (per unit tau) over the sampled periods of ``tr``, from
+    the tangent carried in the same kernel run (``simulate(..., lyapunov=True)``:
+    variational equations with saltation matrices); None for a failed run (a failed point
+    is data: its status) or a run without the tangent."""
+    if tr.status != Status.OK or tr.exponents is None or not math.isfinite(tr.exponents[0]):
+        return None
+    return tr.exponents[0]
 
 
 def summarize(model: Model, tr: Trajectory, tle: float | None = None) -> TrajectorySummary:

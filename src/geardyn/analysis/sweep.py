@@ -29,13 +29,12 @@ import numpy as np
 
 from geardyn.analysis.classify import classify
 from geardyn.analysis.store import ChunkStore, chunk_folder
-from geardyn.analysis.summary import ROW_FIELDS, SweepRow, TrajectorySummary, summarize
-from geardyn.dynamics.codes import StartState, Status
+from geardyn.analysis.summary import ROW_FIELDS, SweepRow, TrajectorySummary, summarize, top_exponent
+from geardyn.dynamics.codes import StartState
 from geardyn.dynamics.models import start_point
 from geardyn.dynamics.simulate import (
     Integration,
     Model,
-    Trajectory,
     check_state,
     simulate,
 )
@@ -89,21 +88,12 @@ def _exponents(tle: np.ndarray) -> list:
     return np.where(np.isfinite(tle), tle, None).tolist()
 
 
-def _exponent(tr: Trajectory) -> float | None:
-    """The top Lyapunov exponent over the sampled periods of ``tr``, from the tangent
-    carried in the same kernel run (variational equations with saltation matrices); None
-    for a failed run (a failed point is data: its status)."""
-    if tr.status != Status.OK or tr.exponents is None or not math.isfinite(tr.exponents[0]):
-        return None
-    return tr.exponents[0]
-
-
 def _one(model: Model, params: DimensionlessParameters, x0, transient: int, samples: int, lyapunov: bool,
          integration: Integration) -> TrajectorySummary:
     """The summary of one value of a sweep, its exponent with ``lyapunov``."""
     tr = simulate(model, params, periods=samples, transient=transient, x0=_start(model, params, x0),
                   integration=dataclasses.replace(integration, samples_per_period=STATE_SAMPLES), lyapunov=lyapunov)
-    return summarize(model, tr, _exponent(tr) if lyapunov else None)
+    return summarize(model, tr, top_exponent(tr) if lyapunov else None)
 
 
 def _start(model: Model, params: DimensionlessParameters, x0) -> tuple[float, float]:

@@ -12,11 +12,9 @@ from __future__ import annotations
 import json
 from collections.abc import Sequence
 
-from geardyn.analysis.lyapunov import top_lyapunov
 from geardyn.analysis.store import remove_chunk_folder
-from geardyn.analysis.summary import TrajectorySummary, summarize
+from geardyn.analysis.summary import TrajectorySummary, summarize, top_exponent
 from geardyn.analysis.sweep import MapResult, SweepResult, parameter_map, sweep
-from geardyn.dynamics.codes import Status
 from geardyn.dynamics.simulate import Integration, Model, Trajectory, simulate
 from geardyn.io.datasets import (
     map_dataset,
@@ -33,14 +31,13 @@ def trajectory_run(model: Model, params: DimensionlessParameters, *, periods: in
                    x0: tuple[float, float], integration: Integration, lyapunov: bool = False,
                    out: Target | None = None) -> tuple[Trajectory, TrajectorySummary]:
     """``simulate`` and :func:`~geardyn.analysis.summary.summarize` one trajectory (with the
-    top Lyapunov exponent over the sampled periods when ``lyapunov``); written to ``out``."""
-    tr = simulate(model, params, periods=periods, transient=transient, x0=x0, integration=integration)
-    tle = None
-    if lyapunov and tr.status == Status.OK:
-        tle, _ = top_lyapunov(model, params, periods=periods, transient=transient, x0=x0, integration=integration)
+    top Lyapunov exponent over the sampled periods from the same kernel run when
+    ``lyapunov``); written to ``out``."""
+    tr = simulate(model, params, periods=periods, transient=transient, x0=x0, integration=integration,
+                  lyapunov=lyapunov)
     if out is not None:
         write_dataset(trajectory_dataset(tr, model, integration=integration), out)
-    return tr, summarize(model, tr, tle)
+    return tr, summarize(model, tr, top_exponent(tr) if lyapunov else None)
 
 
 def bifurcation_run(models: dict[str, Model], base: DimensionlessParameters, vary: str, values: Sequence[float], *,

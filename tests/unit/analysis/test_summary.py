@@ -11,7 +11,7 @@ import math
 import numpy as np
 import pytest
 
-from geardyn.analysis.summary import ROW_FIELDS, SweepRow, summarize
+from geardyn.analysis.summary import ROW_FIELDS, SweepRow, summarize, top_exponent
 from geardyn.dynamics.codes import Contact, ImpactKind, Outcome, Status
 from geardyn.dynamics.models import ImpactModel
 from geardyn.dynamics.simulate import Trajectory
@@ -29,7 +29,7 @@ POINCARE = np.array([[3.0, 1.0], [2.5, 0.0], [2.0, 0.5]] + [A, B] * 6, dtype=flo
 MODES = [Contact.SURFACE] * 6 + [Contact.DISENGAGED] * 3 + [Contact.BACK]
 
 
-def _trajectory(status=Status.OK, modes=MODES, impacts=None, poincare=POINCARE) -> Trajectory:
+def _trajectory(status=Status.OK, modes=MODES, impacts=None, poincare=POINCARE, exponents=None) -> Trajectory:
     """A Trajectory of MODEL at PARAMS with the given Poincare points, modes and log
     (rows of time, kind, outcome)."""
     period, f = PARAMS.period, MeshGeometry(MODEL.excitation.pair).double_zone_fraction
@@ -47,7 +47,7 @@ def _trajectory(status=Status.OK, modes=MODES, impacts=None, poincare=POINCARE) 
         force=np.zeros((n, 2)), poincare=poincare, poincare_contact=np.ones(len(poincare), dtype=np.int64),
         impacts={"time": log[:, 0], "kind": log[:, 1].astype(np.int64), "velocity": log[:, 2],
                  "force": log[:, 3], "outcome": log[:, 4].astype(np.int64)},
-        status=status, counts={"steps": 7, "impacts": len(log)})
+        status=status, counts={"steps": 7, "impacts": len(log)}, exponents=exponents)
 
 
 def test_period_steady_state_and_motion_of_a_period_two_orbit():
@@ -113,6 +113,8 @@ def test_record_has_the_keys_of_simulate_json_and_is_strict_json():
     assert {"total", "sampled_periods", "longest_consecutive", "chatter_sticks"} <= record["boundary_impacts"].keys()
     assert record["boundary_impacts"]["total"] == {"surface": 3, "back": 1}
     assert record["boundary_impacts"]["sampled_periods"] == {"surface": 2, "back": 1}
+    assert record["boundary_impacts"]["longest_consecutive_sampled"] == {"surface": 2, "back": 1}
+    assert record["boundary_impacts"]["chatter_sticks_sampled"] == {"surface": 0, "back": 1}
     assert record["state_fractions"] == pytest.approx({"disengagement": 0.3, "tooth surface meshing": 0.6,
                                                        "tooth back contact": 0.1})
     assert (record["period"], record["status"], record["model"]) == (2, "ok", "impact")
@@ -130,3 +132,10 @@ def test_row_is_what_a_sweep_keeps():
     rng = np.random.default_rng(3)
     empty = summarize(MODEL, _trajectory(poincare=rng.normal(size=(TRANSIENT + PERIODS + 1, 2)))).row()
     assert empty.period == -1 and math.isnan(empty.tle)
+
+
+def test_the_top_exponent_comes_from_the_runs_tangent():
+    assert top_exponent(_trajectory(exponents=(-0.25, -0.5))) == -0.25
+    assert top_exponent(_trajectory()) is None                                  # run without the tangent
+    assert top_exponent(_trajectory(exponents=(math.nan, math.nan))) is None
+    assert top_exponent(_trajectory(status=Status.DIVERGED, exponents=(0.1, -0.2))) is None

@@ -265,7 +265,7 @@ def _rkf45(t, x, v, a0, h, mode, seg, model, table, pulses, active):
             _y_error(h, k1x, k3x, k4x, k5x, k6x), _y_error(h, k1v, k3v, k4v, k5v, k6v))
 
 
-@kernel_inline
+@kernel
 def _rk4(t, x, v, a0, h, mode, seg, model, table, pulses, active):
     """One classical RK4 step of size h from (x, v) with x'' = a0 at t; returns (x, v)."""
     k1x, k1v = v, a0
@@ -372,15 +372,21 @@ def _polish_crossing(t, x, v, boundary, mode, seg, model, table, pulses, active,
 
 
 @kernel_inline
-def _crossing(t, x, v, a0, x1, v1, h, tb, mode, seg, model, table, pulses, active, counts):
-    """The first state event of the step [t, t + h] from (x, v) to (x1, v1), if any:
-    (theta > 0, its time, the boundary, x' there), else theta = -1 and the step's end."""
-    backlash = model[M_BACKLASH]
+def _near_boundary(x, v, x1, v1, h, mode, backlash):
+    """Whether the step from x to x1 may have crossed x = +-D: it ends outside its mode's
+    region, or either end lies within the distance the step travels of a boundary."""
     reach = 0.5 * h * (abs(v) + abs(v1))
-    theta = -1.0
-    if min(abs(x - backlash), abs(x + backlash), abs(x1 - backlash), abs(x1 + backlash)) <= reach \
-            or _outside(x1, mode, backlash) != 0:
-        theta = _first_exit(x, v, x1, v1, h, mode, backlash, PROBES)
+    return min(abs(x - backlash), abs(x + backlash), abs(x1 - backlash), abs(x1 + backlash)) <= reach \
+        or _outside(x1, mode, backlash) != 0
+
+
+@kernel
+def _crossing(t, x, v, a0, x1, v1, h, tb, mode, seg, model, table, pulses, active, counts):
+    """The first state event of the step [t, t + h] from (x, v) to (x1, v1) that came near a
+    boundary, if any: (theta > 0, its time, the boundary, x' there), else theta = -1 and the
+    step's end."""
+    backlash = model[M_BACKLASH]
+    theta = _first_exit(x, v, x1, v1, h, mode, backlash, PROBES)
     if theta <= 0.0:
         return -1.0, t + h, 0.0, v1
     side = _outside(_hermite(x, v, x1, v1, h, theta)[0], mode, backlash)
@@ -433,16 +439,31 @@ def _log_row(log, n_log, t, kind, v, force, outcome):
 
 
 @kernel_inline
-def _state_event(t, v, mode, boundary, seg, model, table, chatter_velocity, log, counts, run_length):
+def _pushes_in(acc, boundary):
+    """Whether x'' = ``acc`` at x = ``boundary`` points into contact (x > D at +D, x < -D at -D)."""
+    return acc > 0.0 if boundary > 0 else acc < 0.0
+
+
+@kernel
+def _state_event(t, v, mode, boundary, seg, model, table, pulses, active, chatter_velocity, log, counts, run_length):
     """The state-event map at x = boundary: a kink of f(x) (impact-free model) or leaving
     contact change the mode only; a boundary impact applies the boundary law (logged).
-    Returns (v, mode, event index, velocity factor r, length of the run of consecutive
-    boundary impacts)."""
-    if model[M_KIND] == IMPACT_FREE or mode != DISENGAGED:
-        what = E_KINKS if model[M_KIND] == IMPACT_FREE else E_LEAVES
-        if mode == DISENGAGED:
-            return v, (SURFACE if boundary > 0 else BACK), what, 1.0, run_length
-        return v, DISENGAGED, what, 1.0, run_length
+    Leaving contact so slowly that the rebound floor of ``_boundary_impact`` applies while
+    the motion in the backlash points straight back into contact starts a slide on the
+    boundary (Filippov: the contact pushes the teeth out, the free motion pushes them in):
+    the teeth are held at x = boundary with x' = 0 (``integrate``'s ``held``), counted as a
+    stick. Returns (v, mode, event index, velocity factor r, length of the run of
+    consecutive boundary impacts, held)."""
+    if model[M_KIND] == IMPACT_FREE:
+        return v, (SURFACE if boundary > 0 else BACK) if mode == DISENGAGED else DISENGAGED, E_KINKS, 1.0, \
+            run_length, False
+    if mode != DISENGAGED:
+        a_free = _accel(t, boundary, 0.0, DISENGAGED, seg, model, table, pulses, active)
+        floor = math.sqrt(2.0 * abs(a_free) * ROUNDING_ULPS * EPSILON * max(1.0, abs(boundary)))
+        if abs(v) <= max(chatter_velocity, floor) and _pushes_in(a_free, boundary):
+            counts[C_STICKS] += 1
+            return 0.0, mode, E_STICKS, 0.0, run_length, True
+        return v, DISENGAGED, E_LEAVES, 1.0, run_length, False
     phase = (t - seg[0]) / seg[1]
     sub, u = _locate(phase, seg)
     k_c, _, _, cosine = _hot(table, sub, u)
@@ -454,10 +475,42 @@ def _state_event(t, v, mode, boundary, seg, model, table, chatter_velocity, log,
         counts[C_STICKS] += 1
     counts[C_LOG] = _log_row(log, counts[C_LOG], t, kind, v, f_max, outcome)
     if outcome == REBOUND:
-        return v_new, mode_new, E_REBOUNDS, -model[M_RESTITUTION], run_length
+        return v_new, mode_new, E_REBOUNDS, -model[M_RESTITUTION], run_length, False
     if outcome == ENTER:
-        return v_new, mode_new, E_ENTRIES, model[M_RESTITUTION], 0
-    return v_new, mode_new, E_STICKS, 0.0, 0
+        return v_new, mode_new, E_ENTRIES, model[M_RESTITUTION], 0, False
+    return v_new, mode_new, E_STICKS, 0.0, 0, False
+
+
+@kernel_inline
+def _released(t, x, mode, seg, model, table, pulses, active):
+    """How a slide at x = +-D ends at time t: 1 when the contact pushes back in (the teeth
+    stay in contact), 2 when the free motion pulls out (they leave into the backlash), else 0."""
+    if _pushes_in(_accel(t, x, 0.0, mode, seg, model, table, pulses, active), x):
+        return 1
+    if not _pushes_in(_accel(t, x, 0.0, DISENGAGED, seg, model, table, pulses, active), x):
+        return 2
+    return 0
+
+
+@kernel
+def _slide(t, t_end, x, mode, seg, model, table, pulses, active, counts):
+    """Hold the teeth at x = +-D over [t, t_end]; the end of the slide, if it comes before
+    t_end, located by bisection to round-off. Returns (time reached, how the slide ended:
+    0 not yet, 1 into contact, 2 into the backlash)."""
+    counts[C_EVALS] += 2
+    if _released(t_end, x, mode, seg, model, table, pulses, active) == 0:
+        return t_end, 0
+    lo, hi = t, t_end
+    for _ in range(BISECTIONS):
+        mid = 0.5 * (lo + hi)
+        counts[C_EVALS] += 2
+        if _released(mid, x, mode, seg, model, table, pulses, active) != 0:
+            hi = mid
+        else:
+            lo = mid
+        if hi - lo <= THETA_RESOLUTION * max(1.0, abs(hi)):
+            break
+    return hi, _released(hi, x, mode, seg, model, table, pulses, active)
 
 
 # ---- the tangent ------------------------------------------------------------------------
@@ -504,7 +557,7 @@ def _tangent_rk4(h, kx0, kv0, kx1, kv1, kx2, kv2, px, pv):
     return px + h * (k1x + 2.0 * k2x + 2.0 * k3x + k4x) / 6.0, pv + h * (k1v + 2.0 * k2v + 2.0 * k3v + k4v) / 6.0
 
 
-@kernel_inline
+@kernel
 def _tangent_step(t, dt, rk4, mode, seg, model, table, kx, kv, p11, p21, p12, p22):
     """The tangent matrix carried over [t, t + dt] in ``mode`` by the step's method (RK4
     for a fixed step or a step cut at a state event, else RKF45); returns the new matrix
@@ -621,6 +674,7 @@ def integrate(model, table, pulses, events, state, run, out, work):
     singular = False            # a stick (det S = 0) in the current period
     done = 0
     x, v, mode = state
+    held = False                # sliding on a boundary (see _state_event)
     h = first_step
     n_samples = 0
     run_length = 0
@@ -654,6 +708,23 @@ def integrate(model, table, pulses, events, state, run, out, work):
                 truncated = t + hs >= tb - 1e-12 * period
                 if truncated:
                     hs = tb - t
+                if held:                # sliding on the boundary: x = +-D, x' = 0 until it ends
+                    t_new, ended = _slide(t, t + hs, x, mode, seg, model, table, pulses, active, counts)
+                    if sampled:
+                        n_samples, next_sample = _write_samples(t, t_new, x, 0.0, x, 0.0, mode, seg, model, table,
+                                                                pulses, active, samples_per_period, next_sample,
+                                                                n_samples, out)
+                    counts[C_STEPS] += 1
+                    t = t_new
+                    if ended != 0:
+                        held = False
+                        if ended == 2:
+                            mode = DISENGAGED
+                            if sampled:
+                                event_counts[E_LEAVES] += 1
+                        a0 = _accel(t, x, v, mode, seg, model, table, pulses, active)
+                        counts[C_EVALS] += 1
+                    continue
                 x1, v1, err = _step(t, x, v, a0, hs, mode, seg, model, table, pulses, active, run, counts)
                 if math.isnan(err) or abs(x1) > DIVERGED_X:
                     status = DIVERGED
@@ -665,8 +736,10 @@ def integrate(model, table, pulses, events, state, run, out, work):
                         status = STEP_UNDERFLOW
                         break
                     continue
-                theta, t_new, boundary, v_event = _crossing(t, x, v, a0, x1, v1, hs, tb, mode, seg, model, table,
-                                                            pulses, active, counts)
+                theta, t_new, boundary, v_event = -1.0, t + hs, 0.0, v1
+                if _near_boundary(x, v, x1, v1, hs, mode, model[M_BACKLASH]):
+                    theta, t_new, boundary, v_event = _crossing(t, x, v, a0, x1, v1, hs, tb, mode, seg, model, table,
+                                                                pulses, active, counts)
                 if theta > 0.0:
                     x1, v1 = boundary, v_event
                 a1 = _accel(t_new, x1, v1, mode, seg, model, table, pulses, active)
@@ -691,8 +764,9 @@ def integrate(model, table, pulses, events, state, run, out, work):
                 t, x, v, a0 = t_new, x1, v1, a1
                 if theta > 0.0:
                     v_minus, a_minus = v, a0
-                    v, mode, what, r, run_length = _state_event(t, v, mode, boundary, seg, model, table,
-                                                                chatter_velocity, log, counts, run_length)
+                    v, mode, what, r, run_length, held = _state_event(t, v, mode, boundary, seg, model, table, pulses,
+                                                                      active, chatter_velocity, log, counts,
+                                                                      run_length)
                     a0 = _accel(t, x, v, mode, seg, model, table, pulses, active)
                     counts[C_EVALS] += 1
                     if sampled:

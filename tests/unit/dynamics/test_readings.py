@@ -188,3 +188,26 @@ def test_static_contact_start_balances_the_load():
     tr = simulate(model, p, periods=1, transient=0, x0=x0)
     assert tr.force[0].sum() == pytest.approx(p.load, rel=1e-14)
     assert start_point(model, p, "rest") == (0.0, 0.0)
+
+
+def test_model_time_pulses_slide_on_the_boundary():
+    """--pulse-time model at Case 1: the overlapping pulses (about 1.2 F) push the teeth off
+    the tooth surface while the load pushes them back, a Filippov slide on x = D: the
+    kernel holds x = D, x' = 0 (counted as a stick) until the contact or the free motion
+    lets go. Before the slide was integrated the run alternated entries and exits ever
+    faster and ended at the step budget (2e7 steps). Measured: status ok, period 1,
+    about one slide per period, 27,500 steps for 120 periods; every sample in a slide lies
+    on D with x' = 0 exactly, and at the slide's samples the contact pushes outwards and the
+    free motion inwards."""
+    p = DimensionlessParameters(load=0.5, omega=1.2, damping=0.05, error=0.12, restitution=0.555)
+    model = ImpactModel(pulse_time=PulseTime.MODEL)
+    tr = simulate(model, p, periods=20, transient=100, integration=Integration(max_steps=200_000))
+    assert tr.status.name == "OK"
+    assert tr.counts["chatter_sticks"] >= 100 and tr.counts["steps"] < 60_000
+    np.testing.assert_allclose(tr.poincare[-1], tr.poincare[-2], rtol=0, atol=1e-9)     # period 1
+    held = (tr.x == p.backlash) & (tr.v == 0.0)
+    assert held.sum() >= 20                                       # samples inside the slides
+    assert np.all(tr.contact[held] == K.SURFACE)
+    # at a held sample the pulses exceed the pressing force F + eps omega^2 cos(omega tau) > 0
+    pressing = p.load + p.error * p.omega**2 * np.cos(p.omega * tr.time[held])
+    assert np.all(pressing > 0) and np.all(tr.force[held].sum(axis=1) > pressing)

@@ -15,7 +15,9 @@ class Row:
     """One number of ours beside the paper's.
 
     ``tolerance`` is the relative deviation the issue accepts (None: shown, not judged);
-    ``paper`` is None where the paper gives no number (then only ours is shown).
+    ``paper`` is None where the paper gives no number (then only ours is shown). A row with
+    a paper value but no finite number of ours (NaN: we found nothing to match it) is
+    :attr:`missing`: never within tolerance, and counted apart from the rows outside it.
     """
 
     table: str
@@ -33,32 +35,60 @@ class Row:
         return (self.ours - self.paper) / self.paper
 
     @property
+    def compared(self) -> bool:
+        """The paper gives a number for this row."""
+        return self.paper is not None
+
+    @property
+    def missing(self) -> bool:
+        """The paper gives a number and we have none to set beside it (ours not finite)."""
+        return self.paper is not None and not math.isfinite(self.ours)
+
+    @property
     def within(self) -> bool | None:
+        """Within tolerance: False for a missing row, None where not judged (no paper value,
+        a paper value of 0 or no tolerance)."""
+        if self.missing:
+            return False
         dev = self.deviation
         if dev is None or self.tolerance is None:
             return None
         return math.isfinite(dev) and abs(dev) <= self.tolerance
 
+    @property
+    def outside(self) -> bool:
+        """Judged against the tolerance and off it (a missing row is not outside: it is missing)."""
+        return self.within is False and not self.missing
+
     def record(self) -> dict:
         """JSON-safe record: a non-finite number of ours is written as null."""
         return {"table": self.table, "quantity": self.quantity, "ours": _finite_or_none(self.ours),
                 "paper": self.paper, "unit": self.unit, "deviation": _finite_or_none(self.deviation),
-                "tolerance": self.tolerance, "within_tolerance": None if self.within is None else bool(self.within)}
+                "tolerance": self.tolerance, "within_tolerance": None if self.within is None else bool(self.within),
+                "missing": self.missing}
 
 
 @dataclass(frozen=True)
 class Check:
-    """A statement of the paper and whether our numbers confirm it, with the evidence."""
+    """A statement and whether our numbers confirm it, with the evidence.
+
+    ``claim``: True for a statement of the paper (our numbers confirm or refute it), False
+    for a consistency check of our own (two methods agree, a balance holds, ...); only the
+    paper's claims are counted as such in the summaries.
+    """
 
     statement: str
     confirmed: bool
     evidence: str
+    claim: bool = True
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "confirmed", bool(self.confirmed))   # numpy booleans too
+        object.__setattr__(self, "claim", bool(self.claim))
 
     def record(self) -> dict:
-        return {"statement": self.statement, "confirmed": self.confirmed, "evidence": self.evidence}
+        return {"statement": self.statement, "confirmed": self.confirmed, "evidence": self.evidence,
+                "claim": self.claim}
 
 
 @dataclass(frozen=True)
@@ -78,7 +108,46 @@ class Section:
     checks: list[Check] = field(default_factory=list)
     figures: list[Figure] = field(default_factory=list)
 
+    def counts(self) -> dict:
+        """What the section compares and how much of it holds (:func:`counts`)."""
+        return counts(self.rows, self.checks)
+
     def record(self) -> dict:
         return {"key": self.key, "title": self.title, "text": self.text,
                 "rows": [r.record() for r in self.rows], "checks": [c.record() for c in self.checks],
                 "figures": [f.caption for f in self.figures]}
+
+
+def counts(rows: list[Row], checks: list[Check]) -> dict:
+    """The summary counts of some rows and checks.
+
+    ``numbers``: every row; ``compared``: rows with a paper value, each of which is
+    ``within_tolerance``, ``outside_tolerance``, ``missing`` (no number of ours) or
+    ``not_judged`` (no tolerance, or a paper value of 0); ``judged`` = within + outside;
+    ``claims_confirmed`` of ``claims``: the paper's statements; ``internal_checks_passed``
+    of ``internal_checks``: our own consistency checks. ``checks_confirmed`` / ``checks``
+    are the older names of the paper's claims.
+    """
+    compared = [r for r in rows if r.compared]
+    within = sum(r.within is True for r in compared)
+    outside = sum(r.outside for r in compared)
+    missing = sum(r.missing for r in compared)
+    claims = [c for c in checks if c.claim]
+    internal = [c for c in checks if not c.claim]
+    confirmed = sum(c.confirmed for c in claims)
+    return {"numbers": len(rows), "compared": len(compared), "within_tolerance": within,
+            "outside_tolerance": outside, "missing": missing,
+            "not_judged": len(compared) - within - outside - missing, "judged": within + outside,
+            "claims_confirmed": confirmed, "claims": len(claims),
+            "internal_checks_passed": sum(c.confirmed for c in internal), "internal_checks": len(internal),
+            "checks_confirmed": confirmed, "checks": len(claims)}
+
+
+def summary(sections: list[Section]) -> dict:
+    """The counts of :func:`counts` over all sections together."""
+    return counts([r for s in sections for r in s.rows], [c for s in sections for c in s.checks])
+
+
+def summary_by_section(sections: list[Section]) -> list[dict]:
+    """The counts of :func:`counts` for each section, with its key and title."""
+    return [{"key": s.key, "title": s.title, **s.counts()} for s in sections]

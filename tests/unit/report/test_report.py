@@ -241,7 +241,8 @@ def test_write_report(tmp_path):
 
     assert (kind_of(paths["html"]), kind_of(paths["json"])) == ("report page", "report data")   # geardyn's own
     assert alpha["rows"][2]["paper"] is None and alpha["rows"][2]["deviation"] is None
-    assert alpha["checks"][1] == {"statement": "A statement that fails", "confirmed": False, "evidence": "x = 2"}
+    assert alpha["checks"][1] == {"statement": "A statement that fails", "confirmed": False, "evidence": "x = 2",
+                                  "claim": True}
     assert alpha["figures"] == ["a tiny figure"]
     assert results["sections"][1]["figures"] == ["second figure", "third figure"]
 

@@ -45,7 +45,8 @@ def cases_section(pair: GearPair, transient: int, periods: int) -> Section:
             rows.append(Row(name, f"{label}: top Lyapunov exponent, two trajectories", both.benettin, "1/tau"))
             rows.append(Row(name, f"{label}: top Lyapunov exponent, saltation matrices", both.saltation, "1/tau"))
             checks.append(Check(f"{name}, {label}: the two Lyapunov methods agree within 0.01",
-                                abs(both.difference) < 0.01, f"difference {both.difference:.2e} per unit tau"))
+                                abs(both.difference) < 0.01, f"difference {both.difference:.2e} per unit tau",
+                                claim=False))
         agree = {label: (found[label].split(" ")[0] == paper.split(" ")[0]
                          or (paper == "chaos" and found[label].startswith("non-periodic"))) for label in runs}
         checks.append(Check(f"{name}: both systems show {paper}", all(agree.values()),

@@ -90,7 +90,7 @@ def load_sharing_section(pair: GearPair, samples: int) -> Section:
             Row("load sharing", "stiffness rule: entering pair share at the end of the double zone",
                 float(prop.shares[0, double][-1]), "1")]
     checks = [Check("The two pairs in contact carry the whole load", total_err < 1e-12,
-                    f"max |L1 + L2 - 1| = {total_err:.1e}")]
+                    f"max |L1 + L2 - 1| = {total_err:.1e}", claim=False)]
     fig = load_share_figure(paper.phase, {"entering pair (paper 1/3-2/3-1)": paper.shares[0],
                                           "leaving pair (paper)": paper.shares[1],
                                           "entering pair (stiffness-proportional)": prop.shares[0],

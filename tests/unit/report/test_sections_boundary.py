@@ -40,6 +40,7 @@ def test_table6_rows_and_checks_are_the_boundary_statistics(pair):
     rows = by_quantity(s)
     assert len(s.rows) == 16 + 2 + 2 + 2 + 4 and len(s.checks) == 8
     assert all(r.paper is None and r.table == "Table 6" for r in s.rows)          # the paper gives no numbers
+    assert all(c.claim for c in s.checks)                                         # each a statement of Table 6
     stats = {p: boundary_impact_statistics(ImpactModel(), DimensionlessParameters(
         load=p[0], omega=p[1], damping=0.1, error=0.2, backlash=1.0, restitution=e), periods=100, transient=300)
         for p in (b6.LIGHT_FAST, b6.HEAVY_SLOW)}

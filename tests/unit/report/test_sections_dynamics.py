@@ -64,6 +64,12 @@ def test_cases_rows_are_the_runs_of_the_paper_parameters(pair):
         want = paper.split(" ")[0]
         agree = all(f.split(" ")[0] == want or (want == "chaos" and f.startswith("non-periodic")) for f in found)
         assert checks_of(s)[f"{name}: both systems show {paper}"] == agree, (name, found)
+    # the agreement of our two Lyapunov methods is our own check, the motion of each case the paper's claim
+    assert {c.statement: c.claim for c in s.checks} == {
+        **{f"{name}, {label}: the two Lyapunov methods agree within 0.01": False
+           for name in PUB["cases"]["names"] for label in ("with impacts", "impact-free")},
+        **{f"{name}: both systems show {paper}": True
+           for name, paper in zip(PUB["cases"]["names"], PUB["cases"]["motion"])}}
     assert "F = 0.08, omega = 1.2, xi = 0.5, eps = 0.12, D = 1" in s.figures[1].caption
     assert f"e = {e:.4f}" in s.text and "20 transient + 10 sampled" in s.text
 
@@ -94,3 +100,4 @@ def test_transient_rows_are_the_steady_state_of_case_1(pair):
     assert runs[2].ours == boundary_impacts(run).longest_run["surface"]
     counts = [r.ours for r in runs]
     assert list(checks_of(s).values())[1] == bool(np.all(np.diff(counts) <= 0) and counts[0] > counts[-1])
+    assert [c.claim for c in s.checks] == [True, True]                 # both stated by the paper (4.4, 4.7)

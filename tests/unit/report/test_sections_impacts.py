@@ -80,6 +80,7 @@ def test_table2_checks_state_what_the_rows_show(table2):
                                               bool(np.all(np.diff(fe) > 0) and np.all(np.diff(ti) < 0)
                                                    and np.all(np.diff(fi) > 0) and np.all(np.diff(te) < 0))]
     assert list(checks_of(table2).values()) == [True, True, True]
+    assert all(c.claim for c in table2.checks)                                   # all three stated in 3.3
 
 
 @pytest.fixture(scope="module")
@@ -133,3 +134,4 @@ def test_switching_stages_make_the_cycle_and_forces_scale_as_one_over_speed(swit
         np.all(np.diff(impact_share) > 0))
     assert checks["When the speed grows by h at constant power the switching forces fall to 1/h (within 2%)"]
     assert len(switching.checks) == 5 and len(switching.figures) == 1
+    assert all(c.claim for c in switching.checks)                       # 3.4, 3.5 and conclusion 2 state them

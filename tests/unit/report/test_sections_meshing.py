@@ -91,6 +91,7 @@ def test_stiffness_rows_are_the_zone_means(pair):
     assert checks_of(s) == {
         "With the coupling of adjacent teeth the double-tooth stiffness decreases noticeably": (d0 - d1) / d0 > 0.02,
         "With the coupling of adjacent teeth the single-tooth stiffness is unchanged": abs(s1 - s0) / s0 < 0.005}
+    assert all(c.claim for c in s.checks)                                          # both stated in 2.3
     assert [c.evidence for c in s.checks] == [f"double-zone mean {100 * (d1 - d0) / d0:+.2f}%",
                                               f"single-zone mean {100 * (s1 - s0) / s0:+.3f}%"]
     assert len(s.figures) == 2
@@ -107,6 +108,7 @@ def test_load_sharing_rows_are_the_stiffness_rule(pair):
     assert rows["stiffness rule: entering pair share at the end of the double zone"].ours == prop.shares[0, double][-1]
     assert 0.0 < prop.shares[0, 0] < 0.5 < prop.shares[0, double][-1] < 1.0      # entering pair takes over
     assert list(checks_of(s).values()) == [True]                                  # the shares sum to 1
+    assert [c.claim for c in s.checks] == [False]                  # our own check: the paper states no such thing
 
 
 def test_friction_rows_andchecks_of(pair):
@@ -120,3 +122,4 @@ def test_friction_rows_andchecks_of(pair):
     assert rows["largest mu"].ours == fp.mu.max()
     assert "1000 r/min, 800 W" in s.title
     assert all(checks_of(s).values()) and len(s.checks) == 3
+    assert all(c.claim for c in s.checks)                                          # all three stated in 2.4

@@ -304,6 +304,14 @@ def parameter_map(model: Model, base: DimensionlessParameters, first: tuple[str,
     return MapResult(axes=((n1, v1), (n2, v2)), **{name: _column(flat, name, shape) for name in MAP_FIELDS})
 
 
+#: The kinds of transition that :func:`transitions` reports: changes of the period, and at
+#: an unchanged period jumps of the attractor, of the boundary impacts per cycle and of the
+#: zone where they fall.
+PERIOD_KINDS = frozenset({"period-doubling", "inverse period-doubling", "to non-periodic", "to periodic",
+                          "period change"})
+TRANSITION_KINDS = PERIOD_KINDS | {"jump", "boundary impacts per cycle", "boundary impact zone"}
+
+
 def transitions(result: SweepResult, jump: float = 0.05) -> list[dict]:
     """Changes along a sweep, read in increasing order of the swept value whatever the
     direction of a continuation: period changes (doubling, inverse doubling, to / from
@@ -336,13 +344,13 @@ def transitions(result: SweepResult, jump: float = 0.05) -> list[dict]:
             if round(n0) != round(n1):
                 out.append({"value": value, "kind": "boundary impacts per cycle",
                             "from": f"{round(n0)} per {a} periods", "to": f"{round(n1)} per {b} periods"})
-        z0, z1 = _zone(zone[i - 1]), _zone(zone[i])
+        z0, z1 = impact_zone(zone[i - 1]), impact_zone(zone[i])
         if z0 != z1 and "none" not in (z0, z1):
             out.append({"value": value, "kind": "boundary impact zone", "from": z0, "to": z1})
     return out
 
 
-def _zone(share: float) -> str:
+def impact_zone(share: float) -> str:
     """Where the boundary impacts fall: the double- or single-tooth zone, both, or none."""
     if not math.isfinite(share):
         return "none"

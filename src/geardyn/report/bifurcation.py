@@ -4,10 +4,12 @@ with our critical values beside the paper's."""
 
 from __future__ import annotations
 
+import math
 
 import numpy as np
 
 from geardyn.analysis.classify import CHAOS_THRESHOLD, chaotic
+from geardyn.analysis.refine import locate
 from geardyn.analysis.sweep import SweepResult, sweep, transitions
 from geardyn.dynamics.models import ImpactFreeModel, ImpactModel
 from geardyn.parameters.calibration import calibrate
@@ -16,6 +18,7 @@ from geardyn.parameters.published import published
 from geardyn.physics.gear import GearPair
 from geardyn.plotting.figures import png_bytes
 from geardyn.plotting.sweeps import bifurcation_figure
+from geardyn.report.alignment import WINDOW, align, read
 from geardyn.report.comparison import Check, Figure, Row, Section
 
 #: Section, swept parameter, range and fixed parameters of each table (paper 4.5-4.8).
@@ -25,63 +28,70 @@ STUDIES = {
     "table9": ("4.7", "damping", (0.0, 1.0), {"load": 0.08, "damping": 0.5, "error": 0.2, "omega": 1.2}),
     "table10": ("4.8", "error", (0.0, 0.4), {"load": 0.1, "damping": 0.5, "error": 0.2, "omega": 1.2}),
 }
-
-
-PERIOD_KINDS = {"period-doubling", "inverse period-doubling", "to non-periodic", "to periodic", "period change"}
-ALL_KINDS = PERIOD_KINDS | {"jump", "boundary impacts per cycle", "boundary impact zone"}
-
-
-def _kinds(text: str) -> set[str]:
-    """Which of our transition kinds a transition of the paper's tables can match."""
-    text = text.lower()
-    kinds = set()
-    if any(w in text for w in ("period", "chaos", "saddle-node")):
-        kinds |= PERIOD_KINDS
-    if "jump" in text:
-        kinds |= {"jump"} | PERIOD_KINDS
-    if "region" in text or "zone" in text:
-        kinds.add("boundary impact zone")
-    if "per cycle" in text:
-        kinds.add("boundary impacts per cycle")
-    return kinds or ALL_KINDS
+#: The relative deviation from the paper's critical value judged within tolerance (issue 12's goal: 5 %),
+#: and the width to which each matched transition is located (in the swept parameter).
+TOLERANCE, REFINE = 0.05, 1e-4
 
 
 def _chaotic(r: SweepResult) -> np.ndarray:
     return chaotic(r.period, r.tle)
 
 
+def _strict_rows(key: str, vary: str, span: float, found: dict[str, list[dict]], located) -> tuple[list[Row], str]:
+    """The paper's rows of ``key`` aligned with our transitions of the same system
+    (:mod:`geardyn.report.alignment`): one row each, ours the located value of its match or
+    missing; then per system the count of our transitions that no paper row matched. Also
+    the listing of the matches for the section's text."""
+    table = published()[key]
+    paper = [read(v, t) for v, t in zip(table["values"], table["transitions"])]
+    rows: dict[int, Row] = {}
+    extra, listing = [], []
+    for system, ours in found.items():
+        indices = [i for i, p in enumerate(paper) if p.system == system]
+        matches = align([paper[i] for i in indices], ours, span)
+        for i, match in zip(indices, matches):
+            p = paper[i]
+            value = math.nan if match is None else located(system, ours[match]).value
+            name = p.text if p.text.lower().startswith(f"{system} system") else f"{system} system: {p.text}"
+            rows[i] = Row(f"Table {key[5:]}", name, value, vary, p.value, TOLERANCE)
+            if match is not None:
+                t = ours[match]
+                listing.append(f"{p.value:g} '{p.text}' -> {value:.4f} ({t['kind']}, {t['from']} -> {t['to']})")
+        unmatched = len(ours) - sum(m is not None for m in matches)
+        extra.append(Row(f"Table {key[5:]}", f"{system} system: our transitions no paper row matches",
+                         float(unmatched), "count"))
+    return [rows[i] for i in range(len(paper))] + extra, "; ".join(listing)
+
+
 def bifurcation_section(pair: GearPair, key: str, num: int, transient: int, samples: int, workers: int) -> Section:
     number, vary, (lo, hi), fixed = STUDIES[key]
-    table = published()[key]
     base = DimensionlessParameters(backlash=1.0, restitution=calibrate(pair).restitution, **fixed)
     values = np.linspace(lo, hi, num)
+    models = {"impact": ImpactModel(), "impact-free": ImpactFreeModel()}
     runs = {name: sweep(m, base, vary, values, transient=transient, samples=samples, lyapunov=True, executor=workers)[0]
-            for name, m in (("impact", ImpactModel()), ("impact-free", ImpactFreeModel()))}
+            for name, m in models.items()}
     found = {name: transitions(r) for name, r in runs.items()}
-    rows = []
-    for value, text in zip(table["values"], table["transitions"]):
-        kinds = _kinds(text)
-        ours = np.array([t["value"] for t in found["impact"] if t["kind"] in kinds])
-        nearest = float(ours[np.argmin(np.abs(ours - value))]) if ours.size else float("nan")
-        rows.append(Row(f"Table {key[5:]}", f"nearest transition of the impact system of the kind of '{text}'",
-                        nearest, vary, float(value), 0.10))
-    for name, ts in found.items():
-        rows.append(Row(f"Table {key[5:]}", f"{name} system: transitions found", float(len(ts)), "count",
-                        float(len(table["values"])) if name == "impact" else None))
+
+    def located(system: str, transition: dict):
+        return locate(models[system], base, runs[system], transition, transient, samples, tolerance=REFINE)
+
+    rows, listing = _strict_rows(key, vary, hi - lo, found, located)
     checks = []
     for name, r in runs.items():
         periodic = r.period > 0
         ok = float(np.mean(r.tle[periodic] < CHAOS_THRESHOLD)) if periodic.any() else 1.0
         checks.append(Check(f"{name.capitalize()} system: the top Lyapunov exponent is not positive wherever a period is detected",
-                            ok == 1.0, f"{100 * ok:.0f}% of {int(periodic.sum())} periodic values"))
-    listing = "; ".join(f"{t['value']:.4g} {t['kind']} ({t['from']} -> {t['to']})" for t in found["impact"][:20])
+                            ok == 1.0, f"{100 * ok:.0f}% of {int(periodic.sum())} periodic values", claim=False))
     text = (f"Sweep of {vary} over [{lo:g}, {hi:g}] with {num} values, fixed "
             + ", ".join(f"{k} = {v:g}" for k, v in fixed.items() if k != vary)
             + f", D = 1, e = {base.restitution:.4f}; {transient} transient + {samples} sampled mesh periods from rest "
-            "at every value, top Lyapunov exponent by the two-trajectory method. A paper value is matched with the "
-            "nearest transition we find of a kind that fits its description (period changes for doublings, chaos and "
-            "saddle-nodes; jumps; changes of the boundary impact zone or of the impacts per cycle). Transitions of the "
-            f"impact system: {listing or 'none'}.")
+            "at every value, top Lyapunov exponent from the tangent of the same run. The comparison is strict: the "
+            "paper's rows about each system and our transitions of that system are aligned in order of the swept "
+            "value, one to one (dynamic programming: the most matches, then the least total distance), each match of a "
+            "kind that fits the row's description and, for a change of period, with the periods it names, at most "
+            f"{WINDOW:g} of the span away. A matched transition is located by bisection between its two grid values to "
+            f"{REFINE:g} before its deviation is computed; a row without a match is missing. Matches: "
+            f"{listing or 'none'}.")
     figure = Figure(f"Bifurcation (Poincare x) and top Lyapunov exponent diagrams over {vary}, both models",
                     png_bytes(bifurcation_figure({k: [v] for k, v in runs.items()}, vary)))
     section = Section(key, f"Effects of {vary} (section {number}, Table {key[5:]})", text, rows, checks, [figure])

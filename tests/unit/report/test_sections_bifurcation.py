@@ -4,6 +4,7 @@ check says what its evidence shows. References: report_section_helpers.py."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -13,8 +14,14 @@ from report_section_helpers import (
     assert_presentable,
 )
 
-from geardyn.analysis.sweep import SweepResult, transitions
+from geardyn.analysis.sweep import (
+    PERIOD_KINDS,
+    TRANSITION_KINDS,
+    SweepResult,
+    transitions,
+)
 from geardyn.report import bifurcation as bif
+from geardyn.report.alignment import WINDOW, align, read
 from geardyn.report.comparison import Section
 
 pytestmark = pytest.mark.filterwarnings("ignore::geardyn.physics.errors.GeardynWarning")
@@ -23,41 +30,106 @@ pytestmark = pytest.mark.filterwarnings("ignore::geardyn.physics.errors.GeardynW
 # --- bifurcation -----------------------------------------------------------------------
 
 
-@pytest.mark.parametrize("text, kinds", [
-    ("period-doubling 1 -> 2", bif.PERIOD_KINDS),
-    ("saddle-node to chaos", bif.PERIOD_KINDS),
-    ("slight jump", bif.PERIOD_KINDS | {"jump"}),
-    ("boundary impact region from double- to single-tooth zone", {"boundary impact zone"}),
-    ("impact system: jump; boundary impact from single- to double-tooth zone", bif.PERIOD_KINDS | {"jump",
-                                                                                                  "boundary impact zone"}),
-    ("two impacts per cycle", {"boundary impacts per cycle"}),
-    ("impact-free system: jump; boundary impact region shifts", bif.PERIOD_KINDS | {"jump", "boundary impact zone"}),
-    ("impact-free system disengages; impact system keeps meshing", bif.ALL_KINDS),
+@pytest.mark.parametrize("text, kinds, before, after", [
+    ("period-doubling 1 -> 2", PERIOD_KINDS, "period-1", "period-2"),
+    ("saddle-node to chaos", PERIOD_KINDS, None, "non-periodic"),
+    ("saddle-node: period-1 -> chaos", PERIOD_KINDS, "period-1", "non-periodic"),
+    ("impact system: chaos -> period-4", PERIOD_KINDS, "non-periodic", "period-4"),
+    ("saddle-node to period-6", PERIOD_KINDS, None, "period-6"),
+    ("slight jump", PERIOD_KINDS | {"jump"}, None, None),
+    ("boundary impact region from double- to single-tooth zone", {"boundary impact zone"}, None, None),
+    ("impact system: jump; boundary impact from single- to double-tooth zone",
+     PERIOD_KINDS | {"jump", "boundary impact zone"}, None, None),
+    ("jump; two boundary impacts per cycle -> one", PERIOD_KINDS | {"jump", "boundary impacts per cycle"}, None, None),
+    ("impact-free system: jump; boundary impact region shifts", PERIOD_KINDS | {"jump", "boundary impact zone"},
+     None, None),
+    ("impact-free system disengages; impact system keeps meshing", TRANSITION_KINDS, None, None),
 ])
-def test_paper_transition_texts_map_to_our_kinds(text, kinds):
-    assert bif._kinds(text) == kinds
+def test_paper_transition_texts_are_read_as_kinds_and_periods(text, kinds, before, after):
+    p = read(1.0, text)
+    assert (p.kinds, p.before, p.after) == (kinds, before, after)
+    assert p.system == ("impact-free" if text.startswith("impact-free system") else "impact")
 
 
-def test_bifurcation_rows_pair_each_paper_value_with_our_nearest_transition(pair):
+def _t(value, kind="period-doubling", before="period-1", after="period-2"):
+    return {"value": value, "kind": kind, "from": before, "to": after}
+
+
+def test_alignment_is_monotone_one_to_one_and_leaves_rows_missing():
+    """Each paper row at most one of ours and each of ours at most one row, in order; the
+    most matches first (so a row is not taken by its nearest transition when that would
+    leave another row without any), then the least distance; incompatible or too distant
+    transitions are never matched."""
+    rows = [read(1.0, "period-doubling 1 -> 2"), read(1.2, "period-doubling 2 -> 4"), read(1.4, "transition to chaos")]
+    ours = [_t(1.01), _t(1.15, before="period-2", after="period-4"), _t(1.3, "to non-periodic", "period-4",
+                                                                       "non-periodic")]
+    assert align(rows, ours, span=2.0) == [0, 1, 2]
+    # one transition between two rows of its kind: it goes to the nearer one, the other is missing
+    twin = [read(1.0, "slight jump"), read(1.1, "slight jump")]
+    assert align(twin, [_t(1.08, "jump", "period-1", "period-1")], span=2.0) == [None, 0]
+    # the most matches beats the nearest match: 1.05 would be nearest for row 1, but row 0 needs it
+    assert align(twin, [_t(1.05, "jump"), _t(1.5, "jump")], span=2.0) == [0, 1]
+    # the periods named must agree; a transition beyond WINDOW of the span is not a match
+    assert align([read(1.0, "period-doubling 1 -> 2")], [_t(1.0, before="period-2", after="period-4")], 2.0) == [None]
+    assert align([read(1.0, "slight jump")], [_t(1.0 + 1.01 * WINDOW * 2.0, "jump")], 2.0) == [None]
+    assert align([], ours, 2.0) == [] and align(rows, [], 2.0) == [None, None, None]
+
+
+def _stepped(threshold, kind="period"):
+    """A stand-in for analysis.sweep.sweep over one value: period 1 below the threshold and
+    2 above it (or a jump of the first Poincare point there)."""
+    def fake(model, base, vary, values, **kwargs):
+        (v,) = values
+        period = 1 if (v < threshold or kind != "period") else 2
+        r = _result(vary, [v], [period], [-0.1])
+        x = v + (0.5 if v >= threshold else 0.0)
+        return [dataclasses.replace(r, poincare=np.full((1, 4, 2), x))]
+    return fake
+
+
+@pytest.mark.parametrize("kind", ["period", "jump"])
+def test_a_transition_is_located_by_bisection_to_the_tolerance(monkeypatch, kind):
+    """analysis.refine.locate between the grid values 0.3 and 0.35 of a change at
+    0.31415926: a bracket narrower than 1e-4 around it, in ceil(log2(0.05 / 1e-4)) = 9 steps."""
+    from geardyn.analysis import refine
+
+    monkeypatch.setattr(refine, "sweep", _stepped(0.31415926, kind))
+    grid = _result("omega", [0.25, 0.3, 0.35, 0.4], [1, 1, 2, 2], [-0.1] * 4)
+    transition = {"value": 0.325, "kind": "period-doubling" if kind == "period" else "jump"}
+    at = refine.locate(None, None, grid, transition, 10, 10)
+    assert at.exact and at.steps == 9
+    assert at.low <= 0.31415926 <= at.high and at.high - at.low <= 1e-4
+    assert at.value == pytest.approx(0.31415926, abs=1e-4)
+
+
+def test_bifurcation_rows_are_the_strict_alignment_located(pair):
     s, runs = bif.bifurcation_section(pair, "table8", 6, 20, 10, 1)
     assert_presentable(s)
     assert len(s.figures) == 1 and all(r.table == "Table 8" for r in s.rows)
     table = PUB["table8"]
-    found = transitions(runs["impact"])
     assert len(s.rows) == len(table["values"]) + 2
-    for r, value, text in zip(s.rows, table["values"], table["transitions"]):
-        ours = [t["value"] for t in found if t["kind"] in bif._kinds(text)]
-        want = min(ours, key=lambda x: abs(x - value)) if ours else math.nan
-        assert (r.table, r.paper, r.tolerance, r.unit) == ("Table 8", value, 0.10, "load")
-        assert r.ours == want or (math.isnan(want) and math.isnan(r.ours))
-        assert text in r.quantity
-    impact, free = s.rows[-2:]
-    assert (impact.ours, impact.paper) == (len(found), len(table["values"]))
-    assert (free.ours, free.paper) == (len(transitions(runs["impact-free"])), None)
+    spacing = 0.2 / 5
+    matched = {"impact": 0, "impact-free": 0}
+    for system in matched:
+        found = transitions(runs[system])
+        indices = [i for i, t in enumerate(table["transitions"]) if read(0, t).system == system]
+        matches = align([read(table["values"][i], table["transitions"][i]) for i in indices], found, 0.2)
+        for i, m in zip(indices, matches):
+            r = s.rows[i]
+            assert (r.paper, r.tolerance, r.unit) == (table["values"][i], 0.05, "load")
+            text = table["transitions"][i]
+            assert r.quantity == (text if text.startswith(f"{system} system") else f"{system} system: {text}")
+            if m is None:
+                assert math.isnan(r.ours)
+            else:                          # located inside the bracket of its grid values
+                assert abs(r.ours - found[m]["value"]) <= spacing / 2 + 1e-12
+                matched[system] += 1
+        extra = s.rows[len(table["values"]) + list(matched).index(system)]
+        assert extra.ours == len(found) - matched[system] and extra.paper is None
     np.testing.assert_allclose(runs["impact"].values, np.linspace(0.0, 0.2, 6))
     for c, r in zip(s.checks, runs.values()):
         periodic = r.period > 0
-        assert c.confirmed == bool(np.all(r.tle[periodic] < 1e-3))
+        assert c.confirmed == bool(np.all(r.tle[periodic] < 1e-3)) and c.claim is False
 
 
 def _result(vary, values, period, tle):

@@ -781,9 +781,14 @@ def reproduce(out_dir: Annotated[Path, typer.Option("--out", help="directory for
 
         summary = run(out_dir, quick=quick, progress=progress)
     rows = [("report", summary["report_html"]), ("results", summary["results_json"]),
-            ("numbers compared", str(summary["numbers"])),
-            ("outside tolerance", f"{summary['outside_tolerance']} of {summary['judged']} judged"),
-            ("paper statements confirmed", f"{summary['checks_confirmed']} of {summary['checks']}")]
+            ("numbers computed", str(summary["numbers"])),
+            ("numbers compared with the paper's", str(summary["compared"])),
+            ("within tolerance", str(summary["within_tolerance"])),
+            ("outside tolerance", str(summary["outside_tolerance"])),
+            ("missing (none of ours to match)", str(summary["missing"])),
+            ("shown without a tolerance", str(summary["not_judged"])),
+            ("paper claims confirmed", f"{summary['claims_confirmed']} of {summary['claims']}"),
+            ("internal checks passed", f"{summary['internal_checks_passed']} of {summary['internal_checks']}")]
     _emit(summary, as_json, _table("geardyn reproduce", None, rows))
 
 

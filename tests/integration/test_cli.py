@@ -254,13 +254,28 @@ def test_reproduce_quick(runner, tmp_path):
     assert sorted(p.name for p in out.iterdir()) == ["report.html", "results.json"]
     assert Path(summary["report_html"]) == out / "report.html"
     assert Path(summary["results_json"]) == out / "results.json"
-    assert summary["judged"] > 0 and summary["numbers"] >= summary["judged"]
+    assert summary["judged"] > 0 and summary["numbers"] >= summary["compared"] >= summary["judged"]
     assert 0 <= summary["checks_confirmed"] <= summary["checks"]
     results = json.loads((out / "results.json").read_text(encoding="utf-8"), parse_constant=_refuse)
     rows = [r for s in results["sections"] for r in s["rows"]]
-    judged = [r for r in rows if r["within_tolerance"] is not None]
+    checks = [c for s in results["sections"] for c in s["checks"]]
+    compared = [r for r in rows if r["paper"] is not None]
+    missing = [r for r in compared if r["missing"]]
+    judged = [r for r in compared if r["within_tolerance"] is not None and not r["missing"]]
+    # the report's summary counts what its rows and checks say
+    assert summary["compared"] == len(compared) and summary["missing"] == len(missing)
+    assert all(r["ours"] is None and r["within_tolerance"] is False for r in missing)
+    assert summary["judged"] == len(judged)
+    assert summary["within_tolerance"] == sum(r["within_tolerance"] for r in judged)
     assert summary["outside_tolerance"] == sum(not r["within_tolerance"] for r in judged)
-    # the report's summary counts what its rows say; deviations are the rows' own
+    claims = [c for c in checks if c["claim"]]
+    assert (summary["claims_confirmed"], summary["claims"]) == (sum(c["confirmed"] for c in claims), len(claims))
+    assert (summary["checks_confirmed"], summary["checks"]) == (summary["claims_confirmed"], summary["claims"])
+    assert summary["internal_checks"] == len(checks) - len(claims) > 0      # the Lyapunov agreement, the load shares
+    assert summary["internal_checks_passed"] == sum(c["confirmed"] for c in checks if not c["claim"])
+    assert results["summary"] == {k: v for k, v in summary.items() if k not in ("report_html", "results_json")}
+    assert [s["key"] for s in results["summary_by_section"]] == [s["key"] for s in results["sections"]]
+    # deviations are the rows' own
     for r in judged:
         assert r["deviation"] == pytest.approx((r["ours"] - r["paper"]) / r["paper"], rel=1e-12)
         assert r["within_tolerance"] == (abs(r["deviation"]) <= r["tolerance"])
@@ -292,6 +307,29 @@ def test_reproduce_quick(runner, tmp_path):
     html_text = (out / "report.html").read_text(encoding="utf-8")
     assert html_text.count("<section") == len(results["sections"])
     assert "data:image/png;base64," in html_text
+
+
+def test_reproduce_table_counts_the_papers_claims_apart(runner, tmp_path, monkeypatch):
+    """The table of ``geardyn reproduce`` (hand-made sections): numbers compared, within,
+    outside, missing; the paper's claims apart from our own checks."""
+    from geardyn.report import reproduce as rp
+    from geardyn.report.comparison import Check, Row, Section
+
+    def built():
+        return Section("a", "A", "", [Row("t", "in", 1.0, "1", 1.0, 0.1), Row("t", "out", 2.0, "1", 1.0, 0.1),
+                                      Row("t", "gone", math.nan, "1", 1.0, 0.1), Row("t", "shown", 1.0, "1")],
+                       [Check("Paper", True, "e"), Check("Paper, fails", False, "e"),
+                        Check("Own", True, "e", claim=False), Check("Own", True, "e", claim=False),
+                        Check("Own, fails", False, "e", claim=False)])
+
+    monkeypatch.setattr(rp, "_sections", lambda quick: [("a", built)])
+    result = run(runner, "reproduce", "--quick", "--out", tmp_path / "rep")
+    assert result.exit_code == 0, (result.output, result.exception)
+    lines = [line.replace("│", " ").split() for line in result.stdout.splitlines()]      # the table's cells
+    for want in ("numbers computed 4", "numbers compared with the paper's 3", "within tolerance 1",
+                 "outside tolerance 1", "missing (none of ours to match) 1", "shown without a tolerance 0",
+                 "paper claims confirmed 1 of 2", "internal checks passed 2 of 3"):
+        assert want.split() in lines, (want, result.stdout)
 
 
 # --- the installed entry point --------------------------------------------------------------

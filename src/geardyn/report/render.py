@@ -9,7 +9,7 @@ from pathlib import Path
 from geardyn.io.files import write_text_atomic
 from geardyn.io.json_text import dumps
 from geardyn.io.outputs import HTML_MARKER, KIND_KEY
-from geardyn.report.comparison import Row, Section
+from geardyn.report.comparison import Check, Row, Section, summary, summary_by_section
 
 _STYLE = """
 body { font-family: system-ui, sans-serif; max-width: 60rem; margin: 2rem auto; padding: 0 1rem; color: #222; }
@@ -17,7 +17,11 @@ table { border-collapse: collapse; margin: 0.8rem 0; font-size: 0.92rem; }
 th, td { border: 1px solid #ccc; padding: 0.25rem 0.6rem; text-align: right; }
 th { background: #f2f2f2; } td.q { text-align: left; }
 tr.outside td { background: #fde4e4; } tr.inside td.dev { color: #1a6b1a; }
+tr.missing td { background: #fff1c9; } td.missing { font-style: italic; }
+table.summary td.bad { background: #fde4e4; } table.summary td.gap { background: #fff1c9; }
+table.summary tr.total td { font-weight: bold; border-top: 2px solid #888; }
 li.no { color: #a40000; } li.yes { color: #1a6b1a; }
+h3 { font-size: 1rem; margin: 1rem 0 0.3rem; }
 figure { margin: 1rem 0; } figure img { max-width: 100%; } figcaption { font-size: 0.9rem; color: #555; }
 nav ul { columns: 2; }
 """
@@ -38,11 +42,65 @@ def _fmt(x: float | None, digits: int = 5) -> str:
 
 def _row_html(r: Row) -> str:
     dev = r.deviation
-    cls = {True: "inside", False: "outside", None: ""}[r.within]
-    dev_txt = "&ndash;" if dev is None else f"{100 * dev:+.2f}%"
+    cls = "missing" if r.missing else {True: "inside", False: "outside", None: ""}[r.within]
+    ours = '<td class="missing">missing</td>' if r.missing else f"<td>{_fmt(r.ours)}</td>"
+    dev_txt = "&ndash;" if dev is None or r.missing else f"{100 * dev:+.2f}%"
     tol = "&ndash;" if r.tolerance is None else f"&plusmn;{100 * r.tolerance:g}%"
-    return (f'<tr class="{cls}"><td class="q">{html.escape(r.quantity)}</td><td>{_fmt(r.ours)}</td>'
+    return (f'<tr class="{cls}"><td class="q">{html.escape(r.quantity)}</td>{ours}'
             f'<td>{_fmt(r.paper)}</td><td>{html.escape(r.unit)}</td><td class="dev">{dev_txt}</td><td>{tol}</td></tr>')
+
+
+def _checks_html(heading: str, checks: list[Check], words: tuple[str, str]) -> list[str]:
+    if not checks:
+        return []
+    parts = [f"<h3>{heading}</h3>", "<ul>"]
+    for c in checks:
+        mark = words[0] if c.confirmed else words[1]
+        parts.append(f'<li class="{"yes" if c.confirmed else "no"}"><b>{mark}</b>: '
+                     f"{html.escape(c.statement)} <i>({html.escape(c.evidence)})</i></li>")
+    parts.append("</ul>")
+    return parts
+
+
+#: The columns of the summary table: header, key of the counts.
+_SUMMARY_COLUMNS = (("numbers compared", "compared"), ("within tolerance", "within_tolerance"),
+                    ("outside tolerance", "outside_tolerance"), ("missing", "missing"),
+                    ("no tolerance", "not_judged"))
+
+
+def _summary_cells(c: dict) -> str:
+    cells = []
+    for _, key in _SUMMARY_COLUMNS:
+        cls = {"outside_tolerance": "bad", "missing": "gap"}.get(key) if c[key] else None
+        cells.append(f'<td class="{cls}">{c[key]}</td>' if cls else f"<td>{c[key]}</td>")
+    for done, total in (("claims_confirmed", "claims"), ("internal_checks_passed", "internal_checks")):
+        text = f"{c[done]} / {c[total]}" if c[total] else "&ndash;"
+        cells.append(f'<td class="bad">{text}</td>' if c[done] < c[total] else f"<td>{text}</td>")
+    return "".join(cells)
+
+
+def _summary_html(sections: list[Section]) -> str:
+    """One row per section (a link to it) and one for the whole report: the numbers
+    compared with the paper's and what became of them, the paper's claims confirmed and
+    our own checks passed."""
+    head = "".join(f"<th>{h}</th>" for h, _ in _SUMMARY_COLUMNS)
+    parts = ['<table class="summary" id="summary"><tr><th>section</th>' + head
+             + "<th>paper claims confirmed</th><th>internal checks passed</th></tr>"]
+    for c in summary_by_section(sections):
+        parts.append(f'<tr><td class="q"><a href="#{html.escape(c["key"])}">{html.escape(c["title"])}</a></td>'
+                     f"{_summary_cells(c)}</tr>")
+    parts.append(f'<tr class="total"><td class="q">all sections</td>{_summary_cells(summary(sections))}</tr>')
+    parts.append("</table>")
+    return "".join(parts)
+
+
+def _summary_text(c: dict) -> str:
+    return (f"{c['numbers']} numbers computed, {c['compared']} of them beside a number of the paper: "
+            f"{c['within_tolerance']} within tolerance, {c['outside_tolerance']} outside it (marked red), "
+            f"{c['missing']} missing (no number of ours to match the paper's, marked yellow), "
+            f"{c['not_judged']} shown without a tolerance. {c['claims_confirmed']} of {c['claims']} statements "
+            f"of the paper confirmed; {c['internal_checks_passed']} of {c['internal_checks']} consistency checks "
+            "of our own passed (not counted as the paper's).")
 
 
 def _section_html(s: Section) -> str:
@@ -52,13 +110,8 @@ def _section_html(s: Section) -> str:
                      "<th>deviation</th><th>tolerance</th></tr>")
         parts.extend(_row_html(r) for r in s.rows)
         parts.append("</table>")
-    if s.checks:
-        parts.append("<ul>")
-        for c in s.checks:
-            mark = "confirmed" if c.confirmed else "not confirmed"
-            parts.append(f'<li class="{"yes" if c.confirmed else "no"}"><b>{mark}</b>: '
-                         f"{html.escape(c.statement)} <i>({html.escape(c.evidence)})</i></li>")
-        parts.append("</ul>")
+    parts += _checks_html("Statements of the paper", [c for c in s.checks if c.claim], ("confirmed", "not confirmed"))
+    parts += _checks_html("Consistency checks of our own", [c for c in s.checks if not c.claim], ("passed", "failed"))
     for f in s.figures:
         data = base64.b64encode(f.png).decode("ascii")
         parts.append(f'<figure><img alt="{html.escape(f.caption)}" src="data:image/png;base64,{data}">'
@@ -70,21 +123,20 @@ def _section_html(s: Section) -> str:
 def render_html(sections: list[Section], meta: dict) -> str:
     """The whole report page."""
     toc = "".join(f'<li><a href="#{s.key}">{html.escape(s.title)}</a></li>' for s in sections)
-    rows = [r for s in sections for r in s.rows]
-    judged = [r for r in rows if r.within is not None]
-    outside = sum(1 for r in judged if not r.within)
     meta_items = "".join(f"<li>{html.escape(k)}: {html.escape(str(v))}</li>" for k, v in meta.items())
     return (f"<!DOCTYPE html><html lang=\"en\"><head><meta charset=\"utf-8\">{HTML_MARKER}<title>geardyn reproduction report</title>"
             f"<style>{_STYLE}</style></head><body><h1>geardyn: reproduction of the paper</h1>"
-            f"<p>{len(rows)} numbers computed, {len(judged)} judged against a tolerance, "
-            f"{outside} outside it (marked red).</p><ul>{meta_items}</ul>"
+            f"<p>{_summary_text(summary(sections))}</p>{_summary_html(sections)}<ul>{meta_items}</ul>"
             f"<nav><h2>Contents</h2><ul>{toc}</ul></nav>"
             + "\n".join(_section_html(s) for s in sections) + f"<script>{_SELF_CHECK}</script></body></html>")
 
 
 def write_report(out_dir: Path, sections: list[Section], meta: dict) -> dict[str, Path]:
-    """Write ``report.html`` and ``results.json`` atomically; returns their paths."""
-    results = dumps({KIND_KEY: "report data", "meta": meta, "sections": [s.record() for s in sections]})
+    """Write ``report.html`` and ``results.json`` atomically; returns their paths.
+    ``results.json`` holds the counts of :func:`~geardyn.report.comparison.summary` for the
+    whole report (``summary``) and for each section (``summary_by_section``)."""
+    results = dumps({KIND_KEY: "report data", "meta": meta, "summary": summary(sections),
+                     "summary_by_section": summary_by_section(sections), "sections": [s.record() for s in sections]})
     page = render_html(sections, meta)
     return {"html": write_text_atomic(out_dir / "report.html", page),
             "json": write_text_atomic(out_dir / "results.json", results)}

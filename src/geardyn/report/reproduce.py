@@ -13,7 +13,7 @@ from geardyn.parameters.paper import table1_pair
 from geardyn.physics.errors import GeardynWarning
 from geardyn.report.bifurcation import bifurcation_sections
 from geardyn.report.boundary import boundary_section
-from geardyn.report.comparison import Section
+from geardyn.report.comparison import Section, summary
 from geardyn.report.dynamics import cases_section, transient_section
 from geardyn.report.impacts import switching_section, table2_section
 from geardyn.report.meshing import friction_section, geometry_section, load_sharing_section, stiffness_section
@@ -41,7 +41,11 @@ def reproduce(out_dir: str | Path = "reproduce", quick: bool = False,
               progress: Callable[[str, int, int], None] | None = None) -> dict:
     """Recompute the paper's tables and figures and write ``report.html`` and
     ``results.json`` into ``out_dir``. ``progress(name, done, total)`` is called as each
-    section starts. Returns the paths and a summary of the comparison."""
+    section starts. Returns the paths (``report_html``, ``results_json``) and the counts of
+    :func:`geardyn.report.comparison.counts` over the whole report: ``numbers``, ``compared``
+    (rows with a paper value), ``within_tolerance``, ``outside_tolerance``, ``missing``,
+    ``not_judged``, ``judged``; ``claims_confirmed`` / ``claims`` (the paper's statements, also
+    as ``checks_confirmed`` / ``checks``) and ``internal_checks_passed`` / ``internal_checks``."""
     from geardyn import __version__
 
     out_dir = Path(out_dir)
@@ -67,9 +71,4 @@ def reproduce(out_dir: str | Path = "reproduce", quick: bool = False,
             "elapsed_s": round(time.perf_counter() - started, 2),
             "pair": pair_record(table1_pair())}
     paths = write_report(out_dir, sections, meta)
-    rows = [r for s in sections for r in s.rows]
-    judged = [r for r in rows if r.within is not None]
-    return {"report_html": str(paths["html"]), "results_json": str(paths["json"]),
-            "numbers": len(rows), "judged": len(judged), "outside_tolerance": sum(not r.within for r in judged),
-            "checks_confirmed": sum(c.confirmed for s in sections for c in s.checks),
-            "checks": sum(len(s.checks) for s in sections)}
+    return {"report_html": str(paths["html"]), "results_json": str(paths["json"]), **summary(sections)}

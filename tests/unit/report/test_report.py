@@ -9,9 +9,10 @@ import struct
 import zlib
 from html.parser import HTMLParser
 
+import numpy as np
 import pytest
 
-from geardyn.report.comparison import Check, Figure, Row, Section
+from geardyn.report.comparison import Check, Figure, Row, Section, summary, summary_by_section
 from geardyn.report.render import render_html, write_report
 
 
@@ -64,9 +65,154 @@ def test_within_not_judged():
 
 
 @pytest.mark.parametrize("ours", [math.nan, math.inf, -math.inf])
-def test_within_non_finite_ours_is_outside(ours):
-    row = Row("t", "q", ours, "1", paper=1.0, tolerance=0.5)
-    assert row.within is False
+@pytest.mark.parametrize("tolerance", [0.5, None])
+def test_non_finite_ours_beside_a_paper_value_is_missing(ours, tolerance):
+    """Nothing of ours to set beside the paper's number: missing, never within tolerance,
+    and not counted as outside it either."""
+    row = Row("t", "q", ours, "1", paper=1.0, tolerance=tolerance)
+    assert row.missing is True and row.compared is True
+    assert row.within is False and row.outside is False
+    rec = row.record()
+    assert rec["missing"] is True and rec["within_tolerance"] is False and rec["ours"] is None
+
+
+def test_missing_needs_a_paper_value():
+    row = Row("t", "q", math.nan, "1", tolerance=0.5)          # the paper gives no number: nothing is missing
+    assert row.missing is False and row.compared is False and row.within is None and row.outside is False
+    assert row.record()["missing"] is False
+
+
+@pytest.mark.parametrize("ours, within, outside", [(1.04, True, False), (1.06, False, True)])
+def test_a_finite_row_is_not_missing(ours, within, outside):
+    row = Row("t", "q", ours, "1", paper=1.0, tolerance=0.05)
+    assert (row.missing, row.within, row.outside) == (False, within, outside)
+    assert row.record()["missing"] is False
+
+
+# --- Check -------------------------------------------------------------------------------
+
+
+def test_a_check_is_a_paper_claim_unless_marked():
+    assert Check("s", True, "e").claim is True
+    own = Check("s", np.bool_(False), "e", claim=np.bool_(False))
+    assert own.claim is False and type(own.claim) is bool and own.confirmed is False
+    assert own.record() == {"statement": "s", "confirmed": False, "evidence": "e", "claim": False}
+
+
+# --- counts --------------------------------------------------------------------------------
+
+
+def _counted_sections() -> list[Section]:
+    """Every kind of row and check, with the counts worked out by hand in the tests below."""
+    nan = math.nan
+    return [
+        Section("one", "One", "Rows of every kind.",
+                rows=[Row("T", "in", 1.0, "N", 1.0, 0.1), Row("T", "out", 2.0, "N", 1.0, 0.1),
+                      Row("T", "gone", nan, "N", 1.0, 0.1), Row("T", "gone, no tolerance", nan, "N", 3.0),
+                      Row("T", "no tolerance", 2.0, "N", 3.0), Row("T", "ours only", 5.0, "N"),
+                      Row("T", "ours only, not finite", nan, "N")],
+                checks=[Check("Paper yes", True, "e1"), Check("Paper no", False, "e2"),
+                        Check("Own yes", True, "e3", claim=False), Check("Own no", False, "e4", claim=False),
+                        Check("Own yes again", True, "e5", claim=False)]),
+        Section("two", "Two & more", "Internal checks only.", rows=[Row("T", "in", 1.0, "N", 1.0, 0.1)],
+                checks=[Check("Own", True, "e6", claim=False)]),
+        Section("three", "Three", "Empty."),
+    ]
+
+
+_COUNTS = {
+    "one": dict(numbers=7, compared=5, within_tolerance=1, outside_tolerance=1, missing=2, not_judged=1, judged=2,
+                claims_confirmed=1, claims=2, internal_checks_passed=2, internal_checks=3),
+    "two": dict(numbers=1, compared=1, within_tolerance=1, outside_tolerance=0, missing=0, not_judged=0, judged=1,
+                claims_confirmed=0, claims=0, internal_checks_passed=1, internal_checks=1),
+    "three": dict(numbers=0, compared=0, within_tolerance=0, outside_tolerance=0, missing=0, not_judged=0, judged=0,
+                  claims_confirmed=0, claims=0, internal_checks_passed=0, internal_checks=0),
+    "all": dict(numbers=8, compared=6, within_tolerance=2, outside_tolerance=1, missing=2, not_judged=1, judged=3,
+                claims_confirmed=1, claims=2, internal_checks_passed=3, internal_checks=4),
+}
+
+
+def _with_old_names(c: dict) -> dict:
+    """checks_confirmed / checks: the older names of the paper's claims, never our own checks."""
+    return {**c, "checks_confirmed": c["claims_confirmed"], "checks": c["claims"]}
+
+
+def test_counts_by_section_and_in_all():
+    sections = _counted_sections()
+    assert [s.counts() for s in sections] == [_with_old_names(_COUNTS[k]) for k in ("one", "two", "three")]
+    assert summary(sections) == _with_old_names(_COUNTS["all"])
+    assert summary_by_section(sections) == [{"key": s.key, "title": s.title, **_with_old_names(_COUNTS[s.key])}
+                                            for s in sections]
+    assert summary([]) == _with_old_names(_COUNTS["three"])
+
+
+def test_summary_table_at_the_top(tmp_path):
+    sections = _counted_sections()
+    text = render_html(sections, {})
+    start = text.index('<table class="summary"')
+    assert start < text.index("<nav") < text.index("<section")               # above the contents and sections
+    table = text[start:text.index("</table>", start) + len("</table>")]
+    cells = _Cells()
+    cells.feed(table)
+    assert [r for r in cells.rows if r] == [
+        ["section", "numbers compared", "within tolerance", "outside tolerance", "missing", "no tolerance",
+         "paper claims confirmed", "internal checks passed"],
+        ["One", "5", "1", "1", "2", "1", "1 / 2", "2 / 3"],
+        ["Two & more", "1", "1", "0", "0", "0", "\u2013", "1 / 1"],
+        ["Three", "0", "0", "0", "0", "0", "\u2013", "\u2013"],
+        ["all sections", "6", "2", "1", "2", "1", "1 / 2", "3 / 4"]]
+
+    class Links(HTMLParser):
+        def __init__(self):
+            super().__init__()
+            self.hrefs = []
+
+        def handle_starttag(self, tag, attrs):
+            if tag == "a":
+                self.hrefs.append(dict(attrs)["href"])
+
+    links = Links()
+    links.feed(table)
+    assert links.hrefs == ["#one", "#two", "#three"]
+    parser = _Collect()
+    parser.feed(text)
+    assert parser.sections == ["one", "two", "three"]                         # each link has its anchor
+    structure = _Structure()
+    structure.feed(text)
+    structure.close()
+    assert structure.misnested == [] and structure.stack == [] and structure.stray == []
+    # and results.json holds the same counts
+    paths = write_report(tmp_path, sections, {})
+    results = _strict_json(paths["json"].read_text(encoding="utf-8"))
+    assert results["summary"] == _with_old_names(_COUNTS["all"])
+    assert results["summary_by_section"] == summary_by_section(sections)
+    assert [r["missing"] for r in results["sections"][0]["rows"]] == [False, False, True, True, False, False, False]
+    assert [c["claim"] for c in results["sections"][0]["checks"]] == [True, True, False, False, False]
+
+
+def test_missing_rows_and_our_own_checks_in_the_page():
+    text = render_html(_counted_sections(), {})
+    one = text[text.index('<section id="one">'):text.index("</section>")]
+    cells = _Cells()
+    cells.feed(one)
+    rows = {r[0]: r for r in cells.rows if r and r[0] != "quantity"}
+    assert rows["gone"] == ["gone", "missing", "1", "N", "\u2013", "\u00b110%"]
+    assert rows["gone, no tolerance"] == ["gone, no tolerance", "missing", "3", "N", "\u2013", "\u2013"]
+    assert rows["out"] == ["out", "2", "1", "N", "+100.00%", "\u00b110%"]
+    parser = _Collect()
+    parser.feed(one)
+    assert parser.row_classes == [None, "inside", "outside", "missing", "missing", "", "", ""]
+    claims, own = one.split("<h3>Consistency checks of our own</h3>")
+    assert "<h3>Statements of the paper</h3>" in claims
+    assert '<li class="yes"><b>confirmed</b>: Paper yes' in claims and '<li class="no"><b>not confirmed</b>: Paper no' in claims
+    assert "Own" not in claims
+    assert '<li class="yes"><b>passed</b>: Own yes' in own and '<li class="no"><b>failed</b>: Own no' in own
+    assert "Paper" not in own
+    two = text[text.index('<section id="two">'):]
+    two = two[:two.index("</section>")]
+    assert "Statements of the paper" not in two and "<b>passed</b>: Own" in two
+    assert "6 of them beside a number of the paper: 2 within tolerance, 1 outside it (marked red), 2 missing" in text
+    assert "1 of 2 statements of the paper confirmed; 3 of 4 consistency checks of our own passed" in text
 
 
 def test_row_record():
@@ -100,24 +246,27 @@ class _Collect(HTMLParser):
     def __init__(self):
         super().__init__()
         self.sections, self.links, self.imgs, self.row_classes, self.stack = [], [], [], [], []
-        self.nav_links, self._in_nav = [], False
+        self.nav_links, self._in_nav, self._in_section = [], False, False
 
     def handle_starttag(self, tag, attrs):
         a = dict(attrs)
         if tag == "section":
             self.sections.append(a.get("id"))
+            self._in_section = True
         elif tag == "nav":
             self._in_nav = True
         elif tag == "a" and self._in_nav:
             self.nav_links.append(a.get("href"))
         elif tag == "img":
             self.imgs.append(a)
-        elif tag == "tr":
+        elif tag == "tr" and self._in_section:            # the rows of the sections' tables
             self.row_classes.append(a.get("class"))
 
     def handle_endtag(self, tag):
         if tag == "nav":
             self._in_nav = False
+        elif tag == "section":
+            self._in_section = False
 
 
 @pytest.fixture
@@ -192,7 +341,7 @@ def test_cells_are_quantity_ours_paper_unit_deviation_tolerance(page):
     the order of the header, each holding its own number."""
     text, _ = page
     parser = _Cells()
-    parser.feed(text)
+    parser.feed(text[text.index("<section"):])                   # the sections' tables, not the summary
     header, *rows = [r for r in parser.rows if r]
     assert header == ["quantity", "ours", "paper", "unit", "deviation", "tolerance"]
     assert rows[1] == ["outside row", "2", "1", "N", "+100.00%", "\u00b11%"]
@@ -201,7 +350,9 @@ def test_cells_are_quantity_ours_paper_unit_deviation_tolerance(page):
 
 def test_summary_counts(page):
     text, _ = page
-    assert "4 numbers computed, 3 judged against a tolerance, 1 outside it" in text
+    assert ("4 numbers computed, 3 of them beside a number of the paper: 2 within tolerance, 1 outside it "
+            "(marked red), 0 missing") in text
+    assert "1 of 2 statements of the paper confirmed; 0 of 0 consistency checks of our own passed" in text
 
 
 def test_text_is_escaped(page):
@@ -219,7 +370,7 @@ def test_checks_listed(page):
 
 def test_render_html_without_sections():
     text = render_html([], {})
-    assert "<section" not in text and "0 numbers computed" in text
+    assert "<section" not in text and "0 numbers computed, 0 of them" in text
 
 
 # --- write_report --------------------------------------------------------------------------
@@ -255,13 +406,16 @@ def test_write_report_overwrites(tmp_path):
 
 
 def test_write_report_with_a_nan_result(tmp_path):
-    """Row.within treats a NaN result as outside the tolerance, so a NaN is an expected
-    outcome: the report must still be written, as strict JSON, with the row judged outside."""
+    """A NaN of ours beside a paper value is an expected outcome (we found nothing to match
+    it): the report must still be written, as strict JSON, with the row missing, not
+    within tolerance."""
     sections = [Section("nan", "A failed computation", "", rows=[Row("T", "broken", math.nan, "N", 1.0, 0.1)])]
     paths = write_report(tmp_path, sections, {})
     results = _strict_json(paths["json"].read_text(encoding="utf-8"))
-    assert results["sections"][0]["rows"][0]["within_tolerance"] is False
-    assert 'class="outside"' in paths["html"].read_text(encoding="utf-8")
+    row = results["sections"][0]["rows"][0]
+    assert row["within_tolerance"] is False and row["missing"] is True and row["ours"] is None
+    text = paths["html"].read_text(encoding="utf-8")
+    assert 'class="missing"' in text and 'class="outside"' not in text
 
 
 class _Structure(HTMLParser):

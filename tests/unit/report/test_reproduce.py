@@ -76,3 +76,31 @@ def test_summary_progress_and_warnings(monkeypatch, tmp_path):
     assert meta["warnings"] == "fit outside its range"
     assert [s["key"] for s in results["sections"]] == ["a", "b", "c"]
     assert summary["report_html"].endswith("report.html") and summary["results_json"].endswith("results.json")
+
+
+def test_summary_counts_the_papers_claims_apart_from_our_checks(monkeypatch, tmp_path):
+    """On hand-made sections: a NaN of ours beside a paper value is missing (neither within
+    nor outside), and a claim=False check is counted as our own, never as the paper's."""
+    nan = float("nan")
+
+    def first():
+        return Section("a", "A", "", [Row("t", "in", 1.0, "1", 1.0, 0.1), Row("t", "out", 2.0, "1", 1.0, 0.1),
+                                      Row("t", "missing", nan, "1", 1.0, 0.1), Row("t", "no tolerance", 1.0, "1", 2.0),
+                                      Row("t", "ours only", nan, "1")],
+                       [Check("Paper, holds", True, "e"), Check("Own, holds", True, "e", claim=False),
+                        Check("Own, fails", False, "e", claim=False)])
+
+    def second():
+        return [Section("b", "B", "", [Row("t", "missing too", nan, "1", 3.0)],
+                        [Check("Paper, fails", False, "e"), Check("Own, holds", True, "e", claim=False)])]
+
+    monkeypatch.setattr(rp, "_sections", lambda quick: [("first", first), ("second", second)])
+    summary = rp.reproduce(tmp_path / "out", quick=True)
+    counts = {"numbers": 6, "compared": 5, "within_tolerance": 1, "outside_tolerance": 1, "missing": 2,
+              "not_judged": 1, "judged": 2, "claims_confirmed": 1, "claims": 2,
+              "internal_checks_passed": 2, "internal_checks": 3, "checks_confirmed": 1, "checks": 2}
+    assert {k: v for k, v in summary.items() if k not in ("report_html", "results_json")} == counts
+    results = json.loads((tmp_path / "out" / "results.json").read_text())
+    assert results["summary"] == counts
+    assert [(s["key"], s["compared"], s["missing"], s["claims"], s["internal_checks"])
+            for s in results["summary_by_section"]] == [("a", 4, 1, 1, 2), ("b", 1, 1, 1, 1)]

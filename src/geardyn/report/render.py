@@ -20,6 +20,7 @@ tr.outside td { background: #fde4e4; } tr.inside td.dev { color: #1a6b1a; }
 tr.missing td { background: #fff1c9; } td.missing { font-style: italic; }
 table.summary td.bad { background: #fde4e4; } table.summary td.gap { background: #fff1c9; }
 table.summary tr.total td { font-weight: bold; border-top: 2px solid #888; }
+table.summary th.q { text-align: left; }
 li.no { color: #a40000; } li.yes { color: #1a6b1a; }
 h3 { font-size: 1rem; margin: 1rem 0 0.3rem; }
 figure { margin: 1rem 0; } figure img { max-width: 100%; } figcaption { font-size: 0.9rem; color: #555; }
@@ -84,7 +85,7 @@ def _summary_html(sections: list[Section]) -> str:
     compared with the paper's and what became of them, the paper's claims confirmed and
     our own checks passed."""
     head = "".join(f"<th>{h}</th>" for h, _ in _SUMMARY_COLUMNS)
-    parts = ['<table class="summary" id="summary"><tr><th>section</th>' + head
+    parts = ['<h2>Summary</h2><table class="summary" id="summary"><tr><th class="q">section</th>' + head
              + "<th>paper claims confirmed</th><th>internal checks passed</th></tr>"]
     for c in summary_by_section(sections):
         parts.append(f'<tr><td class="q"><a href="#{html.escape(c["key"])}">{html.escape(c["title"])}</a></td>'

@@ -16,7 +16,12 @@ from geardyn.report.boundary import boundary_section
 from geardyn.report.comparison import Section, summary
 from geardyn.report.dynamics import cases_section, transient_section
 from geardyn.report.impacts import switching_section, table2_section
-from geardyn.report.meshing import friction_section, geometry_section, load_sharing_section, stiffness_section
+from geardyn.report.meshing import (
+    friction_section,
+    geometry_section,
+    load_sharing_section,
+    stiffness_section,
+)
 from geardyn.report.render import write_report
 
 

@@ -12,7 +12,14 @@ from html.parser import HTMLParser
 import numpy as np
 import pytest
 
-from geardyn.report.comparison import Check, Figure, Row, Section, summary, summary_by_section
+from geardyn.report.comparison import (
+    Check,
+    Figure,
+    Row,
+    Section,
+    summary,
+    summary_by_section,
+)
 from geardyn.report.render import render_html, write_report
 
 
@@ -120,16 +127,14 @@ def _counted_sections() -> list[Section]:
     ]
 
 
-_COUNTS = {
-    "one": dict(numbers=7, compared=5, within_tolerance=1, outside_tolerance=1, missing=2, not_judged=1, judged=2,
-                claims_confirmed=1, claims=2, internal_checks_passed=2, internal_checks=3),
-    "two": dict(numbers=1, compared=1, within_tolerance=1, outside_tolerance=0, missing=0, not_judged=0, judged=1,
-                claims_confirmed=0, claims=0, internal_checks_passed=1, internal_checks=1),
-    "three": dict(numbers=0, compared=0, within_tolerance=0, outside_tolerance=0, missing=0, not_judged=0, judged=0,
-                  claims_confirmed=0, claims=0, internal_checks_passed=0, internal_checks=0),
-    "all": dict(numbers=8, compared=6, within_tolerance=2, outside_tolerance=1, missing=2, not_judged=1, judged=3,
-                claims_confirmed=1, claims=2, internal_checks_passed=3, internal_checks=4),
-}
+_KEYS = ("numbers", "compared", "within_tolerance", "outside_tolerance", "missing", "not_judged", "judged",
+         "claims_confirmed", "claims", "internal_checks_passed", "internal_checks")
+_COUNTS = {key: dict(zip(_KEYS, values, strict=True)) for key, values in {
+    "one": (7, 5, 1, 1, 2, 1, 2, 1, 2, 2, 3),
+    "two": (1, 1, 1, 0, 0, 0, 1, 0, 0, 1, 1),
+    "three": (0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0),
+    "all": (8, 6, 2, 1, 2, 1, 3, 1, 2, 3, 4),
+}.items()}
 
 
 def _with_old_names(c: dict) -> dict:

@@ -157,9 +157,12 @@ def _run(tasks, model, base, x0, common, pool, progress, store=None):
     return rows
 
 
-def _validate(base, vary_values: dict[str, np.ndarray], transient: int, samples: int, x0, chains: int = 1) -> None:
+def _validate(model: Model, base, vary_values: dict[str, np.ndarray], transient: int, samples: int, x0,
+              chains: int = 1) -> None:
     """Every input of a sweep or map, checked here in the parent before any task is sent
-    (``chains``: how many times the values are run, 2 for a continuation both ways)."""
+    (``chains``: how many times the values are run, 2 for a continuation both ways): each
+    value of each swept parameter must give valid parameters and a model the kernel can
+    take there (e.g. switching pulses not longer than the model allows)."""
     check_count("transient", transient, 0, 10**6)
     check_count("samples", samples, 1, 10**5)
     if not isinstance(x0, StartState):
@@ -174,7 +177,7 @@ def _validate(base, vary_values: dict[str, np.ndarray], transient: int, samples:
         if values.ndim != 1 or not 0 < values.size <= 10**6 or not np.all(np.isfinite(values)):
             raise InvalidParameter("values", f"{vary}: must be a list of 1 to 10^6 finite numbers")
         for v in values:                                   # validate every point before any work
-            dataclasses.replace(base, **{vary: float(v)})
+            model.kernel_arguments(dataclasses.replace(base, **{vary: float(v)}))
 
 
 def axis(start: float, stop: float, num: int) -> np.ndarray:
@@ -223,7 +226,7 @@ def sweep(model: Model, base: DimensionlessParameters, vary: str, values: Sequen
     chunks once the result is written. ``description`` (JSON-able) is added to the sweep's
     fingerprint."""
     values = np.asarray(values, dtype=float)
-    _validate(base, {vary: values}, transient, samples, x0, chains=2 if continuation == "both" else 1)
+    _validate(model, base, {vary: values}, transient, samples, x0, chains=2 if continuation == "both" else 1)
     if continuation not in (None, "up", "down", "both"):
         raise InvalidParameter("continuation", f"must be up, down or both, got {continuation!r}")
     pool, own = _executor(executor)
@@ -290,7 +293,7 @@ def parameter_map(model: Model, base: DimensionlessParameters, first: tuple[str,
     (n1, v1), (n2, v2) = (first[0], np.asarray(first[1], dtype=float)), (second[0], np.asarray(second[1], dtype=float))
     if n1 == n2:
         raise InvalidParameter("vary", f"give two different parameters, got {n1!r} twice")
-    _validate(base, {n1: v1, n2: v2}, transient, samples, x0)
+    _validate(model, base, {n1: v1, n2: v2}, transient, samples, x0)
     pool, own = _executor(executor)
     points = [{n1: a, n2: b} for a in v1 for b in v2]
     tasks = [(points[i:i + chunk_size], False) for i in range(0, len(points), chunk_size)]

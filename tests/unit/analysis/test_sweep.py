@@ -166,6 +166,21 @@ def test_invalid_input_raises_before_any_work(monkeypatch, vary, values, kwargs)
         sweep(MODEL, BASE, vary, values, transient=5, samples=5, **kwargs)
 
 
+def test_a_value_the_model_refuses_stops_the_sweep_before_any_work(monkeypatch):
+    """Switching pulses in the model's own time last duration omega_n omega / (2 pi)
+    periods, about 1.6 at omega 1.2 and more than the model's 4 at omega 3.5: a sweep up to
+    3.5 is refused before its first value runs, naming the option; up to 2.5 it is not."""
+    from geardyn.dynamics.models import ImpactModel
+
+    monkeypatch.setattr(sweep_module, "simulate", _no_work)
+    model = ImpactModel(pulse_time="model")
+    with pytest.raises(InvalidParameter) as info:
+        sweep(model, BASE, "omega", [1.0, 2.0, 3.5], transient=5, samples=5)
+    assert info.value.field == "pulse_time"
+    with pytest.raises(AssertionError, match="before validating"):      # valid: the work starts
+        sweep(model, BASE, "omega", [1.0, 2.5], transient=5, samples=5)
+
+
 def test_dask_executor_gives_the_serial_result(serial):
     distributed = pytest.importorskip("dask.distributed", reason="dask[distributed] is not installed "
                                       "(pip install 'dask[distributed]')")
@@ -363,6 +378,6 @@ def test_a_stored_sweep_resumes_without_recomputing(monkeypatch, tmp_path, seria
 def test_a_continuation_both_ways_counts_twice_against_the_budget(monkeypatch):
     monkeypatch.setattr(sweep_module, "simulate", _no_work)
     monkeypatch.setattr(sweep_module, "MAX_POINTS", 2 * 12 * 24 - 1)
-    sweep_module._validate(BASE, {"omega": VALUES}, 60, 24, (0.0, 0.0))          # 12 x 24 fits
+    sweep_module._validate(MODEL, BASE, {"omega": VALUES}, 60, 24, (0.0, 0.0))   # 12 x 24 fits
     with pytest.raises(InvalidParameter, match="Poincare points"):
         sweep(MODEL, BASE, "omega", VALUES, continuation="both", **RUN)        # 2 x 12 x 24 does not

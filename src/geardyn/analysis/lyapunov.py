@@ -52,7 +52,7 @@ from typing import Protocol
 import numpy as np
 
 from geardyn.dynamics import _kernels as K
-from geardyn.dynamics.kernel_run import initial_mode, run_kernel
+from geardyn.dynamics.kernel_run import exponents, initial_mode, run_kernel
 from geardyn.dynamics.simulate import Integration, Model, check_state
 from geardyn.physics.errors import check_count
 from geardyn.parameters.dimensionless import DimensionlessParameters
@@ -175,10 +175,7 @@ class VariationalRun:
     @property
     def exponents(self) -> tuple[float, float]:
         """(lambda1, lambda2) per unit tau (NaN if no period was completed)."""
-        if self.growth.shape[0] == 0:
-            return math.nan, math.nan
-        s = self.growth.sum(axis=0) / self.elapsed
-        return float(s[0]), float(s[1])
+        return exponents(self.growth, self.period)
 
     @property
     def liouville_sum(self) -> float:

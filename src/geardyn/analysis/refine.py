@@ -21,6 +21,9 @@ from geardyn.analysis.sweep import PERIOD_KINDS, SweepResult, impact_zone, sweep
 from geardyn.dynamics.simulate import Model
 from geardyn.parameters.dimensionless import DimensionlessParameters
 
+#: The kinds whose two sides differ in a discrete feature (a jump's side is the nearer position).
+DISCRETE_KINDS = PERIOD_KINDS | {"boundary impacts per cycle", "boundary impact zone"}
+
 
 @dataclass(frozen=True)
 class Located:
@@ -62,7 +65,7 @@ def locate(model: Model, base: DimensionlessParameters, result: SweepResult, tra
         mid = 0.5 * (low + high)
         here = _feature(run(mid), kind)
         steps += 1
-        if kind not in PERIOD_KINDS | {"boundary impacts per cycle", "boundary impact zone"}:   # a jump
+        if kind not in DISCRETE_KINDS:          # a jump
             if not all(math.isfinite(f) for f in (here, left, right)):
                 return Located(mid, low, high, steps, False)
             near_left = abs(here - left) <= abs(here - right)

@@ -4,6 +4,7 @@ output arrays, passes the model's numbers, and returns them trimmed as a ``Kerne
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
@@ -38,6 +39,15 @@ class KernelRun:
     events: np.ndarray
     growth: np.ndarray
     sums: np.ndarray
+
+
+def exponents(growth: np.ndarray, period: float) -> tuple[float, float]:
+    """(lambda1, lambda2) per unit tau from a run's per-period ``growth`` (ln R11, ln |R22|)
+    over mesh periods of ``period`` (NaN if no period was completed)."""
+    if growth.shape[0] == 0:
+        return math.nan, math.nan
+    s = growth.sum(axis=0) / (growth.shape[0] * period)
+    return float(s[0]), float(s[1])
 
 
 def initial_mode(x: float, backlash: float) -> int:

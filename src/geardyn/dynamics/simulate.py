@@ -9,6 +9,7 @@ import numpy as np
 
 from geardyn.dynamics import _kernels as K
 from geardyn.dynamics.codes import Contact, ImpactKind, Status
+from geardyn.dynamics.kernel_run import exponents as lyapunov_exponents
 from geardyn.dynamics.kernel_run import run_kernel
 from geardyn.dynamics.models import ImpactFreeModel, ImpactModel
 from geardyn.parameters.dimensionless import DimensionlessParameters
@@ -109,11 +110,7 @@ def simulate(model: Model, params: DimensionlessParameters, periods: int = 100, 
     x_start, v_start = check_state(x0)
     run = run_kernel(model.kernel_arguments(params), (x_start, v_start), periods, transient, integration,
                      integration.samples_per_period, integration.log_capacity, tangent=bool(lyapunov))
-    exponents = None
-    if lyapunov:
-        elapsed = run.growth.shape[0] * params.period
-        exponents = (tuple(float(g) for g in run.growth.sum(axis=0) / elapsed) if elapsed
-                     else (math.nan, math.nan))
+    exponents = lyapunov_exponents(run.growth, params.period) if lyapunov else None
     log, counts = run.log, run.counts
     impacts = {"time": log[:, 0], "kind": log[:, 1].astype(np.int64), "velocity": log[:, 2],
                "force": log[:, 3], "outcome": log[:, 4].astype(np.int64)}

@@ -29,6 +29,7 @@ from geardyn.cli_options import (
     DampingInBacklashOpt,
     DampingRuleOpt,
     FrictionOpt,
+    ImpactStiffnessOpt,
     LawOpt,
     ModelChoice,
     ModelOptions,
@@ -347,9 +348,10 @@ def _velocities(values: list[str]) -> list[float]:
 RestitutionOpt = Annotated[float | None, typer.Option("--restitution", help="coefficient of restitution in (0, 1] (default: the calibrated one)")]
 
 
-def _law_and_restitution(law: HysteresisLaw | None, restitution: float | None):
+def _law_and_restitution(law: HysteresisLaw | None, restitution: float | None, stiffness=None):
     """The hysteresis law (default: Lankarani-Nikravesh), the restitution (default: the
-    Table 2 calibration for that law) and the calibration."""
+    Table 2 calibration for that law and the reading ``stiffness`` of K: mesh or pair,
+    palmgren and None calibrate with mesh) and the calibration."""
     from geardyn.parameters.calibration import calibrate
     from geardyn.parameters.paper import table1_pair
     from geardyn.physics.contact import check_restitution
@@ -357,7 +359,9 @@ def _law_and_restitution(law: HysteresisLaw | None, restitution: float | None):
     hysteresis = law or HysteresisLaw.LANKARANI_NIKRAVESH
     with warnings.catch_warnings():          # the calibration's pair is always Table 1: no news for the user
         warnings.simplefilter("ignore", GeardynWarning)
-        cal = calibrate(table1_pair(), hysteresis)
+        reading = ContactStiffness(getattr(stiffness, "value", stiffness)) if stiffness is not None else ContactStiffness.MESH
+        cal = calibrate(table1_pair(), hysteresis,
+                        ContactStiffness.MESH if reading is ContactStiffness.PALMGREN else reading)
     e = cal.restitution if restitution is None else check_restitution(restitution)
     return hysteresis, e, cal
 
@@ -373,7 +377,7 @@ def impact(method: Annotated[MethodChoice, typer.Option(help="energy (paper 3.2)
            config: ConfigOpt = None, restitution: RestitutionOpt = None,
            law: LawOpt = None,
            exponent: Annotated[ExponentChoice | None, typer.Option(help="contact exponent: line (10/9, the default), point (3/2) or linear (1)")] = None,
-           stiffness: Annotated[ContactStiffness | None, typer.Option(help="energy method contact coefficient: mesh (the paper's k(t), the default) or palmgren")] = None,
+           stiffness: Annotated[ContactStiffness | None, typer.Option(help="energy method contact coefficient: mesh (the paper's k(t), the default), pair (the entering pair's own stiffness at mesh-in) or palmgren; the default restitution is calibrated with mesh or pair")] = None,
            integrate: Annotated[bool, typer.Option("--integrate", help="integrate the contact law instead of the closed form")] = False,
            as_json: JsonOpt = False, plot: PlotOpt = None, overwrite: OverwriteOpt = False) -> None:
     """Peak impact force and impact duration (Table 2)."""
@@ -394,7 +398,7 @@ def impact(method: Annotated[MethodChoice, typer.Option(help="energy (paper 3.2)
     source = stiffness or ContactStiffness.MESH
     speeds = _velocities(velocity)
     gp = _config(config).gear_pair()
-    hysteresis, e, cal = _law_and_restitution(law, restitution)
+    hysteresis, e, cal = _law_and_restitution(law, restitution, source)
     mass = gp.equivalent_mass
     histories = {}
     if method == "impulse":
@@ -405,7 +409,7 @@ def impact(method: Annotated[MethodChoice, typer.Option(help="energy (paper 3.2)
         from geardyn.parameters.calibration import table2_contact_stiffness
 
         n = EXPONENTS[exponent]
-        k = table2_contact_stiffness(gp) if source is ContactStiffness.MESH else palmgren_coefficient(gp, n)
+        k = palmgren_coefficient(gp, n) if source is ContactStiffness.PALMGREN else table2_contact_stiffness(gp, source)
         contact = ContactLaw(k, n, e, hysteresis)
         if integrate or plot is not None:
             histories = {f"{v:g} m/s": energy_impact_history(contact, mass, v) for v in speeds}
@@ -439,8 +443,8 @@ def impact(method: Annotated[MethodChoice, typer.Option(help="energy (paper 3.2)
 def switching(speed: Annotated[float, typer.Option(help="pinion speed (r/min)")] = 1000.0,
               power: Annotated[float, typer.Option(help="transmitted power (W)")] = PAPER_POWER_W,
               config: ConfigOpt = None, restitution: RestitutionOpt = None, law: LawOpt = None,
-              reading: Annotated[SwitchingReading, typer.Option(help="peak force: coupled (dynamic + impact force) or pulse (impact alone)")] = SwitchingReading.COUPLED,
-              stiffness: Annotated[ContactStiffness, typer.Option(help="contact coefficient: mesh (the paper's k(t)) or palmgren")] = ContactStiffness.MESH,
+              reading: Annotated[SwitchingReading, typer.Option(help="peak force: coupled (dynamic + impact force), pulse (impact alone) or unshared (impact + the pair's force where it does not share the load)")] = SwitchingReading.COUPLED,
+              stiffness: Annotated[ContactStiffness, typer.Option(help="contact coefficient: mesh (the paper's k(t)), pair (the switching pair's own stiffness) or palmgren; the default restitution is calibrated with mesh or pair")] = ContactStiffness.MESH,
               as_json: JsonOpt = False, plot: PlotOpt = None, overwrite: OverwriteOpt = False) -> None:
     """The seven stages of a meshing cycle and the four switching impact forces (Tables 3-5)."""
     from geardyn.physics.operating import OperatingPoint
@@ -455,7 +459,7 @@ def switching(speed: Annotated[float, typer.Option(help="pinion speed (r/min)")]
     cfg = _config(config)
     gp = cfg.gear_pair()
     op = OperatingPoint(speed, power)
-    hysteresis, e, _ = _law_and_restitution(law, restitution)
+    hysteresis, e, _ = _law_and_restitution(law, restitution, stiffness)
     cycle = switching_impacts(gp, op, e, hysteresis, stiffness=stiffness, reading=reading,
                               lubrication=cfg.lubrication_model())
     pct = cycle.stage_percentages
@@ -523,12 +527,12 @@ def _executor(workers: int | None, scheduler: str | None):
 
 
 def _dimensionless(load: float, omega: float, damping: float, error: float, backlash: float,
-                   restitution: float | None, law: HysteresisLaw | None):
+                   restitution: float | None, law: HysteresisLaw | None, impact_stiffness=None):
     """The dimensionless parameters of a command, with the restitution calibrated for the
-    hysteresis law by default."""
+    hysteresis law and the reading of K by default."""
     from geardyn.parameters.dimensionless import DimensionlessParameters
 
-    _, e, _ = _law_and_restitution(law, restitution)
+    _, e, _ = _law_and_restitution(law, restitution, impact_stiffness)
     return DimensionlessParameters(load=load, omega=omega, damping=damping, error=error, backlash=backlash,
                                    restitution=e)
 
@@ -554,6 +558,7 @@ def simulate(model: Annotated[ModelChoice, typer.Option(help="impact (with tooth
              friction: FrictionOpt = None,
              switching: SwitchingOpt = None,
              pulse_time: PulseTimeOpt = None,
+             impact_stiffness: ImpactStiffnessOpt = None,
              boundary_law: BoundaryLawOpt = None,
              boundary_restitution: BoundaryRestitutionOpt = None,
              damping_rule: DampingRuleOpt = None,
@@ -582,7 +587,7 @@ def simulate(model: Annotated[ModelChoice, typer.Option(help="impact (with tooth
     out_target = _target(out_file, "trajectory")
     _claim(out_target, *plot_targets.values(), overwrite=overwrite)
     (m,) = build_models(model.value, options, _config(config).gear_pair()).values()
-    params = _dimensionless(load, omega, damping, error, backlash, restitution, law)
+    params = _dimensionless(load, omega, damping, error, backlash, restitution, law, impact_stiffness)
     start = start_point(m, params, origin) if isinstance(origin, StartState) else origin
     tr, summary = trajectory_run(m, params, periods=periods, transient=transient, x0=start,
                                  integration=_integration(rtol), lyapunov=lyapunov, out=out_target)
@@ -626,6 +631,7 @@ def bifurcation(model: Annotated[ModelsChoice, typer.Option(help="impact, impact
                 friction: FrictionOpt = None,
                 switching: SwitchingOpt = None,
                 pulse_time: PulseTimeOpt = None,
+                impact_stiffness: ImpactStiffnessOpt = None,
                 boundary_law: BoundaryLawOpt = None,
                 boundary_restitution: BoundaryRestitutionOpt = None,
                 damping_rule: DampingRuleOpt = None,
@@ -649,7 +655,7 @@ def bifurcation(model: Annotated[ModelsChoice, typer.Option(help="impact, impact
 
     options, origin = ModelOptions.of(locals()), initial_state(x0, start_state)
     values = axis(start, stop, num)
-    base = _dimensionless(load, omega, damping, error, backlash, restitution, law)
+    base = _dimensionless(load, omega, damping, error, backlash, restitution, law, impact_stiffness)
     out_target, plot_target = _target(out_file, "sweep"), _target(plot, "plot", "plot")
     _claim(out_target, plot_target, overwrite=overwrite)
     executor = _executor(workers, scheduler)
@@ -706,6 +712,7 @@ def parameter_map(model: Annotated[ModelChoice, typer.Option(help="impact or imp
                   friction: FrictionOpt = None,
                   switching: SwitchingOpt = None,
                   pulse_time: PulseTimeOpt = None,
+                  impact_stiffness: ImpactStiffnessOpt = None,
                   boundary_law: BoundaryLawOpt = None,
                   boundary_restitution: BoundaryRestitutionOpt = None,
                   damping_rule: DampingRuleOpt = None,
@@ -731,7 +738,7 @@ def parameter_map(model: Annotated[ModelChoice, typer.Option(help="impact or imp
     starts, stops = _pair_option("start", start, float), _pair_option("stop", stop, float)
     counts = _pair_option("num", num, int)
     axes = [(n, axis(a, b, c)) for n, a, b, c in zip(names, starts, stops, counts)]
-    base = _dimensionless(load, omega, damping, error, backlash, restitution, law)
+    base = _dimensionless(load, omega, damping, error, backlash, restitution, law, impact_stiffness)
     out_target, plot_target = _target(out_file, "map"), _target(plot, "plot", "plot")
     _claim(out_target, plot_target, overwrite=overwrite)
     executor = _executor(workers, scheduler)

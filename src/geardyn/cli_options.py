@@ -28,7 +28,7 @@ from geardyn.dynamics.models import (
     StiffnessModel,
 )
 from geardyn.dynamics.simulate import Model, check_state
-from geardyn.physics.contact import HysteresisLaw
+from geardyn.physics.contact import ContactStiffness, HysteresisLaw
 from geardyn.physics.errors import InvalidParameter
 from geardyn.physics.gear import GearPair
 
@@ -79,6 +79,11 @@ DampingInBacklashOpt = Annotated[bool | None, typer.Option(
 LawOpt = Annotated[HysteresisLaw | None, typer.Option(
     "--law", help="hysteresis damping law of the impact forces (default: lankarani-nikravesh; the default "
                   f"restitution is calibrated for it); simulate, bifurcation, map: {IMPACT_ONLY_HELP}")]
+ImpactStiffnessChoice = choices("ImpactStiffnessChoice", (ContactStiffness.MESH.value, ContactStiffness.PAIR.value))
+ImpactStiffnessOpt = Annotated[ImpactStiffnessChoice | None, typer.Option(
+    "--impact-stiffness", help="contact coefficient K of the switching impacts: mesh (the mesh stiffness, the "
+                               "default) or pair (the switching pair's own stiffness); the default restitution is "
+                               f"calibrated with it; {IMPACT_ONLY_HELP}")]
 StartStateOpt = Annotated[StartStateChoice | None, typer.Option(
     "--start-state", help="initial state: rest (x = 0, v = 0 in the backlash, the default) or contact (static "
                           "tooth surface contact, taken at each value of a sweep); not with --x0")]
@@ -89,8 +94,8 @@ RtolOpt = Annotated[float, typer.Option("--rtol", help="relative tolerance of th
 #: The options that shape the mesh excitation, and those of the impact model alone (by the
 #: name of the command's argument; ``law`` is the model's ``hysteresis``).
 EXCITATION = ("stiffness", "stiffness_ratio", "friction")
-IMPACT_ONLY = ("switching", "pulse_time", "boundary_law", "boundary_restitution", "damping_rule",
-               "damping_in_backlash", "law")
+IMPACT_ONLY = ("switching", "pulse_time", "impact_stiffness", "boundary_law", "boundary_restitution",
+               "damping_rule", "damping_in_backlash", "law")
 
 
 @dataclass(frozen=True)
@@ -103,6 +108,7 @@ class ModelOptions:
     friction: bool | None = None
     switching: bool | None = None
     pulse_time: str | None = None
+    impact_stiffness: str | None = None
     boundary_law: str | None = None
     boundary_restitution: float | None = None
     damping_rule: str | None = None

@@ -23,13 +23,13 @@ from geardyn.cli_options import (
 from geardyn.dynamics.codes import BoundaryLaw, DampingRule, PulseTime, StartState
 from geardyn.dynamics.models import ImpactFreeModel, ImpactModel, MeshExcitation, StiffnessModel
 from geardyn.parameters.paper import table1_pair
-from geardyn.physics.contact import HysteresisLaw
+from geardyn.physics.contact import ContactStiffness, HysteresisLaw
 from geardyn.physics.errors import InvalidParameter
 
 PAIR = table1_pair()
 #: A value other than the default for every option.
 CHANGED = ModelOptions(stiffness="square", stiffness_ratio=1.5, friction=False, switching=False, pulse_time="model",
-                       boundary_law="rebound", boundary_restitution=0.7, damping_rule="per-pair",
+                       impact_stiffness="pair", boundary_law="rebound", boundary_restitution=0.7, damping_rule="per-pair",
                        damping_in_backlash=False, law="hunt-crossley")
 
 
@@ -48,8 +48,8 @@ def test_every_flag_reaches_its_field_of_the_impact_model():
     model = build_models("impact", CHANGED, PAIR)["impact"]
     assert model.excitation == MeshExcitation(pair=PAIR, stiffness=StiffnessModel.SQUARE, stiffness_ratio=1.5,
                                               friction=False)
-    assert (model.switching, model.pulse_time, model.boundary_law, model.boundary_restitution) == (
-        False, PulseTime.MODEL, BoundaryLaw.REBOUND, 0.7)
+    assert (model.switching, model.pulse_time, model.impact_stiffness, model.boundary_law,
+            model.boundary_restitution) == (False, PulseTime.MODEL, ContactStiffness.PAIR, BoundaryLaw.REBOUND, 0.7)
     assert (model.damping_rule, model.damping_in_backlash, model.hysteresis) == (
         DampingRule.PER_PAIR, False, HysteresisLaw.HUNT_CROSSLEY)
 

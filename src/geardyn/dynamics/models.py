@@ -46,7 +46,7 @@ from geardyn.dynamics.codes import (
 from geardyn.dynamics.tables import PhaseTable, tabulate
 from geardyn.parameters.dimensionless import SI_RANGES, DimensionlessParameters, scales
 from geardyn.parameters.paper import PAPER_POWER_W, PAPER_SPEEDS_RPM, table1_pair
-from geardyn.physics.contact import CONTACT_RANGES, HysteresisLaw
+from geardyn.physics.contact import CONTACT_RANGES, ContactStiffness, HysteresisLaw
 from geardyn.physics.errors import InvalidParameter
 from geardyn.physics.friction import contact_conditions
 from geardyn.physics.gear import GearPair
@@ -206,12 +206,15 @@ def phase_table(model: ImpactFreeModel | ImpactModel) -> PhaseTable:
 
 
 @cache
-def switching_pulses(ex: MeshExcitation, restitution: float, law: HysteresisLaw) -> np.ndarray:
+def switching_pulses(ex: MeshExcitation, restitution: float, law: HysteresisLaw,
+                     stiffness: ContactStiffness = ContactStiffness.MESH) -> np.ndarray:
     """Rows (phase start, duration (s), peak / F, pair 0 entering or 1 leaving, kind) of the
     four switching impact pulses of one mesh period, from the energy method at
-    ``ex.reference`` (the impact force alone, relative to the normal load)."""
+    ``ex.reference`` with K by the reading ``stiffness`` (the impact force alone, relative
+    to the normal load: the model's elastic force carries the pair's dynamic force, so
+    every peak reading of Table 5 gives the same pulses)."""
     pair, op = ex.pair, ex.reference
-    cycle = switching_impacts(pair, op, restitution, law, reading=SwitchingReading.PULSE)
+    cycle = switching_impacts(pair, op, restitution, law, stiffness=stiffness, reading=SwitchingReading.PULSE)
     load = op.normal_load(pair)
     f = MeshGeometry(pair).double_zone_fraction
     # mesh-in of the entering pair and single-to-double of the leaving pair at phase 0,
@@ -293,8 +296,9 @@ class ImpactFreeModel:
 @dataclass(frozen=True)
 class ImpactModel:
     """The model with tooth switching and boundary impacts (paper 4.1), with every reading
-    of section 4.1 as an option (docs/model.md 7.3): the switching pulses on or off and
-    the time base of their width, the boundary law, the restitution of the boundary
+    of section 4.1 as an option (docs/model.md 7.3): the switching pulses on or off, the
+    time base of their width and the reading of their contact coefficient K
+    (``impact_stiffness``, reading 17), the boundary law, the restitution of the boundary
     impacts (None: the parameters' restitution, which the switching pulses use), the
     hysteresis law of the impact force, the damping rule and whether damping acts in the
     backlash."""
@@ -302,6 +306,7 @@ class ImpactModel:
     excitation: MeshExcitation = field(default_factory=MeshExcitation)
     switching: bool = True
     pulse_time: PulseTime = PulseTime.REFERENCE
+    impact_stiffness: ContactStiffness = ContactStiffness.MESH
     boundary_law: BoundaryLaw = BoundaryLaw.FORCE
     boundary_restitution: float | None = None
     hysteresis: HysteresisLaw = HysteresisLaw.LANKARANI_NIKRAVESH
@@ -312,7 +317,12 @@ class ImpactModel:
     def __post_init__(self) -> None:
         for name, codes in (("pulse_time", PulseTime), ("boundary_law", BoundaryLaw), ("damping_rule", DampingRule)):
             object.__setattr__(self, name, codes.parse(getattr(self, name), name))
-        object.__setattr__(self, "hysteresis", HysteresisLaw(self.hysteresis))
+        for name, kind in (("hysteresis", HysteresisLaw), ("impact_stiffness", ContactStiffness)):
+            try:
+                object.__setattr__(self, name, kind(getattr(self, name)))
+            except ValueError:
+                raise InvalidParameter(name, f"must be one of {', '.join(m.value for m in kind)}, "
+                                             f"got {getattr(self, name)!r}") from None
         for name in ("switching", "damping_in_backlash"):
             if not isinstance(getattr(self, name), bool):
                 raise InvalidParameter(name, f"must be true or false, got {getattr(self, name)!r}")
@@ -333,7 +343,7 @@ class ImpactModel:
     def kernel_arguments(self, p: DimensionlessParameters) -> KernelArguments:
         rows = np.zeros((0, len(PULSE_COLUMNS)))
         if self.switching:
-            pulses = switching_pulses(self.excitation, p.restitution, self.hysteresis)
+            pulses = switching_pulses(self.excitation, p.restitution, self.hysteresis, self.impact_stiffness)
             widths = self.pulse_widths(p, pulses)
             if widths.max() > MAX_PULSE_PERIODS:
                 cause = ("restitution", "the impact duration grows like 1 / e") if self.pulse_time is PulseTime.REFERENCE \

@@ -2,8 +2,11 @@
 
 1. The coefficient of restitution e of the energy method, fitted to Table 2's
    energy-method peak force at the first velocity (54.39 N at 1 m/s), with the contact
-   coefficient K read as the paper's k(t): the single-tooth-zone mean mesh stiffness of
-   the pair (Table 2 concerns one tooth pair; the paper gives no instant).
+   coefficient K by a :class:`~geardyn.physics.contact.ContactStiffness` reading (reading
+   17 of docs/model.md): ``mesh``, the paper's k(t) read as the single-tooth-zone mean
+   mesh stiffness of the pair (Table 2 concerns one tooth pair; the paper gives no
+   instant); ``pair``, the stiffness of the entering pair alone at mesh-in (Table 2's
+   impact read as a mesh-in impact).
 2. The contact coefficient of the impulse method (classical Hertz point contact), fitted
    to Table 2's impulse-method duration at the first velocity (11.84 us at 1 m/s): no
    reading of the pair's geometry reproduces it (Hertz point contact with the pitch-point
@@ -20,20 +23,22 @@ from functools import cache
 from scipy.optimize import brentq
 
 from geardyn.parameters.published import published
-from geardyn.physics.contact import ContactLaw, HysteresisLaw
+from geardyn.physics.contact import ContactLaw, ContactStiffness, HysteresisLaw
 from geardyn.physics.errors import InvalidParameter
 from geardyn.physics.gear import GearPair
 from geardyn.physics.impact import energy_impact, impulse_stiffness_for_duration
 from geardyn.physics.mesh_stiffness import mesh_stiffness
+from geardyn.physics.switching import impact_stiffness
 
 
 @dataclass(frozen=True)
 class Calibration:
-    """The fitted restitution (with its law and contact coefficient K in N/m^(10/9)) and
+    """The fitted restitution (with its law, the reading of K and K itself in N/m^(10/9)) and
     the impulse method's Hertz coefficient (N/m^(3/2)); ``target_*`` the paper's numbers."""
 
     restitution: float
     law: HysteresisLaw
+    stiffness: ContactStiffness
     contact_stiffness: float
     impulse_stiffness: float
     target_force_N: float
@@ -44,18 +49,25 @@ class Calibration:
         return ContactLaw(self.contact_stiffness, restitution=self.restitution, law=self.law)
 
 
-def table2_contact_stiffness(pair: GearPair) -> float:
-    """K of Table 2's energy method: the single-tooth-zone mean mesh stiffness (N/m)."""
-    return mesh_stiffness(pair).zone_means()[2]
+def table2_contact_stiffness(pair: GearPair, stiffness: ContactStiffness | str = ContactStiffness.MESH) -> float:
+    """K (N/m^n) of Table 2's energy method: the single-tooth-zone mean mesh stiffness
+    (``mesh``), the entering pair's own stiffness at mesh-in (``pair``) or Palmgren's
+    coefficient (``palmgren``)."""
+    stiffness = ContactStiffness(stiffness)
+    if stiffness is ContactStiffness.MESH:
+        return mesh_stiffness(pair).zone_means()[2]
+    return impact_stiffness(pair, "Mi", stiffness)
 
 
 @cache
-def calibrate(pair: GearPair, law: HysteresisLaw = HysteresisLaw.LANKARANI_NIKRAVESH) -> Calibration:
-    """Fit e and the impulse coefficient to Table 2's first row (see the module docstring)."""
-    law = HysteresisLaw(law)
+def calibrate(pair: GearPair, law: HysteresisLaw = HysteresisLaw.LANKARANI_NIKRAVESH,
+              stiffness: ContactStiffness = ContactStiffness.MESH) -> Calibration:
+    """Fit e and the impulse coefficient to Table 2's first row (see the module docstring),
+    K by the reading ``stiffness``."""
+    law, stiffness = HysteresisLaw(law), ContactStiffness(stiffness)
     t2 = published()["table2"]
     v, force, duration = t2["velocity_m_per_s"][0], t2["energy_peak_force_N"][0], t2["impulse_duration_us"][0] * 1e-6
-    k = table2_contact_stiffness(pair)
+    k = table2_contact_stiffness(pair, stiffness)
     m = pair.equivalent_mass
 
     def excess(e: float) -> float:
@@ -64,8 +76,9 @@ def calibrate(pair: GearPair, law: HysteresisLaw = HysteresisLaw.LANKARANI_NIKRA
     lo = 1e-6
     if excess(lo) > 0 or excess(1.0) < 0:
         raise InvalidParameter("restitution", f"no coefficient of restitution in (0, 1] gives Table 2's "
-                                              f"{force} N with the {law.value} law for this pair")
+                                              f"{force} N with the {law.value} law and K by the "
+                                              f"{stiffness.value} reading for this pair")
     e = brentq(excess, lo, 1.0, xtol=1e-14, rtol=1e-14)
-    return Calibration(restitution=e, law=law, contact_stiffness=k,
+    return Calibration(restitution=e, law=law, stiffness=stiffness, contact_stiffness=k,
                        impulse_stiffness=impulse_stiffness_for_duration(m, v, duration),
                        target_force_N=force, target_duration_s=duration, velocity=v)

@@ -18,7 +18,10 @@ Exponent n: 10/9 for line contact (Palmgren), 3/2 for Hertz point contact, 1 lin
 
 Contact coefficient K (N/m^n). Reading of the paper: it writes k(t), the mesh stiffness,
 so ``ContactStiffness.MESH`` takes the mesh stiffness (N/m) as the numerical value of K
-in SI units, as the paper does. ``ContactStiffness.PALMGREN`` is the physical coefficient
+in SI units, as the paper does: for Table 2 the single-tooth-zone mean, for a switching
+impact the mesh stiffness just after the switch. ``ContactStiffness.PAIR`` takes the
+stiffness of the impacting tooth pair alone at the instant of the impact (for Table 2:
+the entering pair at mesh-in; reading 17 of docs/model.md). ``ContactStiffness.PALMGREN`` is the physical coefficient
 of Palmgren's line contact, delta = 3.84e-5 Q^0.9 / l^0.8 (mm, N, mm) for steel, i.e.
 Q = 8.06e4 l^(8/9) delta^(10/9), scaled by E* / E*_steel.
 """
@@ -61,6 +64,7 @@ class ContactStiffness(str, enum.Enum):
     """Where the contact coefficient K comes from (see the module docstring)."""
 
     MESH = "mesh"
+    PAIR = "pair"
     PALMGREN = "palmgren"
 
 

@@ -90,6 +90,30 @@ def uniform_phase(samples: int) -> np.ndarray:
     return (np.arange(samples) + 0.5) / samples
 
 
+def _tooth_parts(pair: GearPair, gear_name: str, s: np.ndarray, rule: FaceWidthRule, nodes: int):
+    """The beam integrals of one gear's tooth loaded at line-of-action positions ``s`` (m)
+    and its bending, shear, axial and fillet-foundation compliances (m/N)."""
+    gear = pair.pinion if gear_name == "pinion" else pair.gear
+    width = pair.contact_width if rule is FaceWidthRule.CONTACT else gear.face_width
+    rho = s if gear_name == "pinion" else pair.line_of_action_length - s
+    tc = tooth_compliance(pair, gear, rho, width, nodes)
+    return tc, {"bending": tc.bending, "shear": tc.shear, "axial": tc.axial,
+                "foundation": foundation_self(pair, gear, tc, width)}
+
+
+def pair_stiffness_at(pair: GearPair, s, face_width: FaceWidthRule | str = FaceWidthRule.CONTACT,
+                      nodes: int = 48) -> np.ndarray:
+    """The stiffness (N/m) of one tooth pair alone in contact at line-of-action positions
+    ``s`` (m from N1): its Hertzian, bending, shear, axial and foundation compliances in
+    series, without the coupling of an adjacent pair (the contact coefficient K of an
+    impact read as the impacting pair's own stiffness, docs/model.md 6.2)."""
+    s = np.asarray(s, dtype=float)
+    compliance = np.full(s.ravel().shape, 1.0 / hertz_stiffness(pair))
+    for gear_name in GEARS:
+        compliance += sum(_tooth_parts(pair, gear_name, s.ravel(), FaceWidthRule(face_width), nodes)[1].values())
+    return (1.0 / compliance).reshape(s.shape)
+
+
 @dataclass(frozen=True)
 class _Evaluation:
     positions: np.ndarray
@@ -113,11 +137,9 @@ def _evaluate(pair: GearPair, geom: MeshGeometry, phase: np.ndarray, coupling: b
     cross = np.zeros(phase.size)
     for gear_name, gear in zip(GEARS, (pair.pinion, pair.gear)):
         width = b_contact if rule is FaceWidthRule.CONTACT else gear.face_width
-        rho = positions if gear_name == "pinion" else pair.line_of_action_length - positions
-        tcs = [tooth_compliance(pair, gear, rho[c], width, nodes) for c in range(2)]
-        for c, (pair_name, tc) in enumerate(zip(PAIRS, tcs)):
-            parts = {"bending": tc.bending, "shear": tc.shear, "axial": tc.axial,
-                     "foundation": foundation_self(pair, gear, tc, width)}
+        teeth = [_tooth_parts(pair, gear_name, positions[c], rule, nodes) for c in range(2)]
+        tcs = [tc for tc, _ in teeth]
+        for c, (pair_name, (_, parts)) in enumerate(zip(PAIRS, teeth)):
             compliance[c] += sum(parts.values())
             components[pair_name][gear_name] = {
                 n: np.where(in_contact[c], 1.0 / parts[n], 0.0) for n in COMPONENTS}

@@ -14,12 +14,16 @@ reading 10 of docs/model.md). The impact itself is the energy method
 (:func:`~geardyn.physics.impact.energy_impact`) at that velocity; its peak force is then
 ((n f)^(n/(n+1))) Delta F with f = 3 / (3 + 2 chi), independent of K, so the switching
 forces scale exactly with the force mutation and so as 1/h with the speed factor h at
-constant power. K is the contact coefficient at the instant (``ContactStiffness``).
+constant power. K is the contact coefficient at the instant (``ContactStiffness``,
+:func:`impact_stiffness`); the durations depend on it, as t ~ K^(-1/(2n)).
 
 The coupled force on the pair (section 3.5, "coupling of dynamic force and impact
 force") is, by our reading ``SwitchingReading.COUPLED``, the pair's dynamic meshing force
 on the loaded side of the switch plus the impact force; ``SwitchingReading.PULSE`` takes
-the impact force alone.
+the impact force alone; ``SwitchingReading.UNSHARED`` adds the impact force to the pair's
+force on the side of the switch where the pair does not share the load (none before Mi
+and after Mo, the whole load after A and before C): a reading found by fitting Table 5,
+without a derivation (docs/model.md 6.7).
 
 The seven stages of one engagement are: mesh-in impact, double-tooth meshing (Mi -> A),
 double-to-single impact, single-tooth meshing (A -> C), single-to-double impact,
@@ -40,7 +44,7 @@ from geardyn.physics.errors import check_count
 from geardyn.physics.friction import Lubrication
 from geardyn.physics.gear import GearPair
 from geardyn.physics.impact import ImpactResult, energy_impact, energy_impact_history
-from geardyn.physics.mesh_stiffness import MeshStiffness, mesh_stiffness
+from geardyn.physics.mesh_stiffness import pair_stiffness_at, stiffness_at
 from geardyn.physics.meshing import MeshGeometry
 from geardyn.physics.meshing_force import meshing_force
 from geardyn.physics.operating import OperatingPoint
@@ -58,6 +62,16 @@ class SwitchingReading(str, enum.Enum):
 
     COUPLED = "coupled"
     PULSE = "pulse"
+    UNSHARED = "unshared"
+
+    def base(self, instant: str, before: float, after: float) -> float:
+        """The force (N) the impact force is added to at ``instant``, from the pair's
+        dynamic meshing force ``before`` and ``after`` the switch."""
+        if self is SwitchingReading.COUPLED:
+            return max(before, after)
+        if self is SwitchingReading.PULSE:
+            return 0.0
+        return before if instant in ("Mi", "C") else after     # the double zone lies after Mi and C
 
 
 @dataclass(frozen=True)
@@ -96,11 +110,20 @@ def approach_velocity(mutation: float, stiffness: float, exponent: float, mass: 
     return float(np.sqrt(2.0 * exponent / (exponent + 1.0) * mutation * delta_s / mass))
 
 
-def _instant_stiffness(ms: MeshStiffness, instant: str) -> float:
-    """Mesh stiffness (N/m) just after the switch: the double zone starts after Mi and C,
-    the single zone after A and Mo."""
-    double = ms.phase < ms.double_zone_fraction
-    return float(ms.total[0] if instant in ("Mi", "C") else ms.total[~double][0])
+def impact_stiffness(pair: GearPair, instant: str, stiffness: ContactStiffness | str = ContactStiffness.MESH,
+                     exponent: float = 10.0 / 9.0) -> float:
+    """The contact coefficient K (N/m^n) of the switching impact at ``instant`` (Mi, A, C
+    or Mo) by the reading ``stiffness``: ``mesh``, the mesh stiffness just after the switch
+    (the double zone starts after Mi and C, the single zone after A and Mo); ``pair``, the
+    stiffness of the switching pair alone there; ``palmgren``, Palmgren's coefficient."""
+    stiffness = ContactStiffness(stiffness)
+    if stiffness is ContactStiffness.PALMGREN:
+        return palmgren_coefficient(pair, exponent)
+    geom = MeshGeometry(pair)
+    if stiffness is ContactStiffness.PAIR:
+        return float(pair_stiffness_at(pair, geom.positions[instant]))
+    phase = 0.0 if instant in ("Mi", "C") else geom.double_zone_fraction
+    return float(stiffness_at(pair, np.array([phase]))[0])
 
 
 def switching_impacts(pair: GearPair, op: OperatingPoint, restitution: float,
@@ -108,12 +131,11 @@ def switching_impacts(pair: GearPair, op: OperatingPoint, restitution: float,
                       exponent: float = 10.0 / 9.0,
                       stiffness: ContactStiffness | str = ContactStiffness.MESH,
                       reading: SwitchingReading | str = SwitchingReading.COUPLED,
-                      lubrication: Lubrication = Lubrication(), samples: int = 2000) -> MeshingCycle:
+                      lubrication: Lubrication = Lubrication()) -> MeshingCycle:
     """The four switching impacts and seven stages of ``pair`` at ``op`` (Tables 3-5)."""
     stiffness, reading = ContactStiffness(stiffness), SwitchingReading(reading)
     geom = MeshGeometry(pair)
     pos = geom.positions
-    ms = mesh_stiffness(pair, samples=samples) if stiffness is ContactStiffness.MESH else None
     impacts = {}
     for name, instant in SWITCHES:
         s = np.array([pos[instant]])
@@ -123,13 +145,13 @@ def switching_impacts(pair: GearPair, op: OperatingPoint, restitution: float,
             before = 0.0
         if instant == "Mo":
             after = 0.0
-        k = _instant_stiffness(ms, instant) if ms is not None else palmgren_coefficient(pair, exponent)
+        k = impact_stiffness(pair, instant, stiffness, exponent)
         law_k = ContactLaw(k, exponent, restitution, law)
         mutation = abs(after - before)
         v = approach_velocity(mutation, k, exponent, pair.equivalent_mass)
         imp = energy_impact(law_k, pair.equivalent_mass, v)
-        base = max(before, after) if reading is SwitchingReading.COUPLED else 0.0
-        impacts[name] = SwitchingImpact(name, instant, before, after, mutation, law_k, imp, base + imp.peak_force)
+        impacts[name] = SwitchingImpact(name, instant, before, after, mutation, law_k, imp,
+                                        reading.base(instant, before, after) + imp.peak_force)
     double, single = geom.zone_durations(op.speed_rpm)
     stages = {"mesh_in_impact": impacts["mesh_in"].impact.duration, "double_mesh_in": double,
               "double_to_single_impact": impacts["double_to_single"].impact.duration, "single_mesh": single,

@@ -38,6 +38,7 @@ from geardyn.dynamics.models import (
 )
 from geardyn.dynamics.simulate import Integration, simulate
 from geardyn.parameters.dimensionless import DimensionlessParameters, scales
+from geardyn.physics.errors import InvalidParameter
 from geardyn.physics.meshing import MeshGeometry
 
 pytestmark = pytest.mark.filterwarnings("ignore::geardyn.physics.errors.GeardynWarning")
@@ -176,6 +177,29 @@ def test_pulse_widths_in_both_time_bases():
     omega_n = scales(SQUARE.pair, 1e-4).natural_frequency
     np.testing.assert_allclose(own, pulses[:, 1] * omega_n * p.omega / (2 * math.pi), rtol=1e-12)
     assert np.all((own > 1.0) & (own < 2.5))             # about two mesh periods (reading 20)
+
+
+def test_impact_stiffness_changes_only_the_pulse_durations():
+    """ImpactModel.impact_stiffness (reading 17): K of the switching pulses, the mesh stiffness
+    after the switch or the switching pair's own. The pulse peak (n f)^(n/(n+1)) dF does not
+    depend on K and t ~ K^(-1/(2n)) (physics/switching.py), so at one restitution only the
+    widths change, by (K_pair / K_mesh)^(-9/20) for n = 10/9; the phase table and the boundary
+    numbers stay as they are."""
+    from geardyn.physics.contact import ContactStiffness
+    from geardyn.physics.switching import SWITCHES, impact_stiffness
+
+    p = CASE2
+    mesh, own = ImpactModel(SQUARE), ImpactModel(SQUARE, impact_stiffness="pair")
+    assert own.impact_stiffness is ContactStiffness.PAIR
+    a, b = (switching_pulses(SQUARE, p.restitution, m.hysteresis, m.impact_stiffness) for m in (mesh, own))
+    np.testing.assert_allclose(np.delete(a, 1, axis=1), np.delete(b, 1, axis=1), rtol=1e-14)       # round-off
+    ratio = [(impact_stiffness(SQUARE.pair, instant, "pair") / impact_stiffness(SQUARE.pair, instant, "mesh"))
+             ** (-9 / 20) for _, instant in SWITCHES]
+    np.testing.assert_allclose(b[:, 1] / a[:, 1], ratio, rtol=1e-9)
+    ka, kb = mesh.kernel_arguments(p), own.kernel_arguments(p)
+    assert ka.numbers == kb.numbers and all(np.array_equal(x, y) for x, y in zip(ka.table, kb.table))
+    with pytest.raises(InvalidParameter, match="impact_stiffness"):
+        ImpactModel(impact_stiffness="zone")
 
 
 def test_static_contact_start_balances_the_load():

@@ -143,10 +143,10 @@ def test_switching_at_the_operating_corners(pair, speed, power):
     op = OperatingPoint(speed, power)
     if (speed, power) == (SPEEDS[0], POWERS[1]):
         with pytest.raises(InvalidParameter) as info:
-            switching_impacts(pair, op, 0.7, samples=64)
+            switching_impacts(pair, op, 0.7)
         assert info.value.field == "velocity"
         return
-    cycle = switching_impacts(pair, op, 0.7, samples=64)
+    cycle = switching_impacts(pair, op, 0.7)
     values = [*cycle.stage_durations.values(), *(i.peak_force for i in cycle.impacts.values()),
               *(i.impact.duration for i in cycle.impacts.values())]
     assert all(math.isfinite(v) and v > 0 for v in values)

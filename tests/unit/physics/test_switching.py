@@ -276,24 +276,32 @@ def test_cycle_force_between_impacts_is_meshing_force(pair, cycles, cycle_1000):
     assert np.all(np.diff(cf.time) > 0)
 
 
-def test_contact_coefficient_is_the_mesh_stiffness_just_after_each_switch(pair, restitution, cycles):
+def test_contact_coefficient_of_each_switch_by_reading(pair, restitution, cycles):
     """K of each switching impact (ContactStiffness.MESH, the default): the mesh stiffness
-    of the samples of mesh_stiffness(pair, 2000) just after the switch: the first sample
-    of the double zone after Mi and C, of the single zone after A and Mo (module
-    docstring); ContactStiffness.PALMGREN: Palmgren's coefficient for every switch. The
-    peaks do not depend on K (test above), the durations do: t ~ (m / K)^(1/(n+1))
-    v^((1-n)/(1+n)) (Johnson 1985, 11.4) with v ~ K^(-1/(2n)) from the step load
-    (delta_s = (dF / K)^(1/n)) gives t ~ K^(-1/(2n)) at a given mutation."""
+    just after the switch, at phase 0 (the double zone) after Mi and C, at eps - 1 (the
+    single zone) after A and Mo (module docstring); ContactStiffness.PAIR: the switching
+    pair's own series stiffness at the instant: at A the pair is alone, so it is the mesh
+    stiffness there, and without coupling the pairs at Mi and C together are the mesh
+    stiffness at phase 0 (pairs in parallel); ContactStiffness.PALMGREN:
+    Palmgren's coefficient for every switch. The peaks do not depend on K (test above),
+    the durations do: t ~ (m / K)^(1/(n+1)) v^((1-n)/(1+n)) (Johnson 1985, 11.4) with
+    v ~ K^(-1/(2n)) from the step load (delta_s = (dF / K)^(1/n)) gives t ~ K^(-1/(2n))
+    at a given mutation."""
     from geardyn.physics.contact import ContactStiffness, palmgren_coefficient
-    from geardyn.physics.mesh_stiffness import mesh_stiffness
+    from geardyn.physics.mesh_stiffness import stiffness_at
 
-    ms = mesh_stiffness(pair, samples=2000)
-    single = ms.phase >= MeshGeometry(pair).double_zone_fraction
-    after = {"Mi": ms.total[0], "C": ms.total[0], "A": ms.total[single][0], "Mo": ms.total[single][0]}
+    f = MeshGeometry(pair).double_zone_fraction
+    double, single = stiffness_at(pair, np.array([0.0, f]))
+    after = {"Mi": double, "C": double, "A": single, "Mo": single}
     assert after["A"] < 0.75 * after["Mi"]                         # one pair against two
     cycle = cycles[1000.0]
     for imp in cycle.impacts.values():
         assert imp.contact.stiffness == pytest.approx(after[imp.instant], rel=1e-12), imp.name
+    own = switching_impacts(pair, OperatingPoint(1000.0, POWER), restitution, stiffness=ContactStiffness.PAIR)
+    k = {imp.instant: imp.contact.stiffness for imp in own.impacts.values()}
+    assert k["A"] == pytest.approx(single, rel=1e-12)              # the pair alone is the mesh there
+    assert k["Mi"] + k["C"] == pytest.approx(float(stiffness_at(pair, np.array([0.0]), coupling=False)[0]), rel=1e-12)
+    assert 3.5e8 < k["Mi"] < 3.8e8                                 # issue 12: about 3.6e8 N/m at mesh-in
     palmgren = switching_impacts(pair, OperatingPoint(1000.0, POWER), restitution,
                                  stiffness=ContactStiffness.PALMGREN)
     k = palmgren_coefficient(pair, 10.0 / 9.0)

@@ -767,6 +767,43 @@ def parameter_map(model: Annotated[ModelChoice, typer.Option(help="impact or imp
 
 @app.command()
 @_user_errors
+def readings(quick: Annotated[bool, typer.Option("--quick", help="the quick grid (6 readings) at the coarse resolution")] = False,
+             out_file: Annotated[Path | None, typer.Option("--out", help="write every reading's scores to this netCDF "
+                                                                          "(.nc) or zarr file; an interrupted run resumes")] = None,
+             plot: PlotOpt = None, workers: Annotated[int | None, typer.Option(
+                 "--workers", help="local worker processes (1 to 64; default 2)")] = None,
+             scheduler: SchedulerOpt = None, as_json: JsonOpt = False, overwrite: OverwriteOpt = False) -> None:
+    """The readings study: every reading of the declared grid scored on the paper's results."""
+    from geardyn.report.readings import GROUPS, declared_grid, dynamic_tasks, readings_run, transition_share
+
+    out_target, plot_target = _target(out_file, "readings"), _target(plot, "plot", "plot")
+    _claim(out_target, plot_target, overwrite=overwrite)
+    executor = _executor(2 if workers is None and scheduler is None else workers, scheduler)
+    grid = declared_grid(quick)
+    tasks = len(dynamic_tasks(grid))
+    if not as_json:
+        _say(f"scoring {len(grid)} readings, {tasks} dynamic runs of the paper's results (expected time on 2 cores: "
+             f"{'under a minute' if quick else 'about 20 minutes'})")
+    with _Bar(tasks, "readings study", as_json) as advance:
+        finished = [0]
+
+        def progress(done: int, _total: int) -> None:
+            advance(done - finished[0])
+            finished[0] = done
+
+        outcome = readings_run(quick, executor, out=out_target, plot=plot_target, progress=progress)
+    if out_target is not None:
+        outcome["out"] = str(out_file)
+    if plot_target is not None:
+        outcome["plot"] = str(plot)
+    rows = [[r["label"], *(f"{r['scores'][g][0]}/{r['scores'][g][1]}" for g in GROUPS),
+             f"{100 * transition_share(r):.0f}%"] for r in outcome["readings"]]
+    _emit(outcome, as_json, _table(f"readings study: chosen {outcome['chosen']['label']}; goal met by "
+                                   f"{len(outcome['goal_met'])}", ["reading", *GROUPS, "Tables 7-10"], rows))
+
+
+@app.command()
+@_user_errors
 def reproduce(out_dir: Annotated[Path, typer.Option("--out", help="directory for report.html and results.json")] = Path("reproduce"),
               quick: Annotated[bool, typer.Option("--quick", help="coarser resolutions, for a fast look")] = False,
               as_json: JsonOpt = False, overwrite: OverwriteOpt = False) -> None:

@@ -202,8 +202,10 @@ def _end_with_parent() -> None:
     threading.Thread(target=watch, name="geardyn-parent-watch", daemon=True).start()
 
 
-def _executor(executor):
-    """(pool or None, whether we own it) for None / an int / an Executor."""
+def open_executor(executor):
+    """(pool or None, whether we own it) for None / an int / an Executor: the executor of
+    the sweeps, the maps and the readings study; an int > 1 starts that many local worker
+    processes that end with their parent."""
     if executor is None or isinstance(executor, Executor):
         return executor, False
     check_count("workers", executor, 1, MAX_WORKERS)
@@ -229,7 +231,7 @@ def sweep(model: Model, base: DimensionlessParameters, vary: str, values: Sequen
     _validate(model, base, {vary: values}, transient, samples, x0, chains=2 if continuation == "both" else 1)
     if continuation not in (None, "up", "down", "both"):
         raise InvalidParameter("continuation", f"must be up, down or both, got {continuation!r}")
-    pool, own = _executor(executor)
+    pool, own = open_executor(executor)
     common = (transient, samples, lyapunov, integration)
     if continuation is None:
         directions = {"fixed": [values[i:i + chunk_size] for i in range(0, values.size, chunk_size)]}
@@ -294,7 +296,7 @@ def parameter_map(model: Model, base: DimensionlessParameters, first: tuple[str,
     if n1 == n2:
         raise InvalidParameter("vary", f"give two different parameters, got {n1!r} twice")
     _validate(model, base, {n1: v1, n2: v2}, transient, samples, x0)
-    pool, own = _executor(executor)
+    pool, own = open_executor(executor)
     points = [{n1: a, n2: b} for a in v1 for b in v2]
     tasks = [(points[i:i + chunk_size], False) for i in range(0, len(points), chunk_size)]
     try:

@@ -200,3 +200,21 @@ def map_dataset(result, model, base, **options) -> xr.Dataset:
         coords={n1: (n1, v1, one), n2: (n2, v2, one), "state": [c.label for c in Contact]},
         attrs={"title": f"geardyn map over {n1} and {n2}, {model.name} model",
                "fixed_parameters": json.dumps(dataclasses.asdict(base)), **model_provenance(model, **options)})
+
+
+def readings_dataset(records: list[dict], groups: list[str], pair: GearPair, **options) -> xr.Dataset:
+    """The readings study (``geardyn.report.readings.study``) as a Dataset: per reading
+    (its label) and group the count within tolerance and the count judged, and per reading
+    every reading's choice (text, "none" for a default restitution)."""
+    names = list(records[0]["reading"]) if records else []
+    within = np.array([[r["scores"][g][0] for g in groups] for r in records], dtype=np.int64).reshape(-1, len(groups))
+    judged = np.array([[r["scores"][g][1] for g in groups] for r in records], dtype=np.int64).reshape(-1, len(groups))
+    data = {"within": (("reading", "group"), within, {"units": "1", "long_name": "numbers within tolerance (Cases "
+                                                                                "1-4: motions right)"}),
+            "judged": (("reading", "group"), judged, {"units": "1", "long_name": "numbers judged (Cases 1-4: claims)"})}
+    for name in names:
+        data[name] = ("reading", np.array([str(r["reading"][name]).replace("None", "none") for r in records]),
+                      {"long_name": f"reading: {name.replace('_', ' ')}"})
+    return xr.Dataset(data, coords={"reading": ("reading", np.array([r["label"] for r in records])),
+                                    "group": ("group", np.array(groups))},
+                      attrs={"title": "geardyn readings study", **provenance(pair, **options)})

@@ -31,6 +31,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from geardyn.analysis.store import chunk_folder, is_chunk_folder
+from geardyn.io.records import is_record_folder
 from geardyn.physics.errors import InvalidParameter
 
 #: The attribute / metadata key under which every result records its kind.
@@ -38,7 +39,10 @@ KIND_KEY = "geardyn_kind"
 
 #: Allowed suffixes of each kind of result.
 SUFFIXES = {"stiffness": (".nc",), "trajectory": (".nc",), "sweep": (".nc", ".zarr"), "map": (".nc", ".zarr"),
-            "plot": (".png",), "report page": (".html",), "report data": (".json",)}
+            "readings": (".nc", ".zarr"), "plot": (".png",), "report page": (".html",), "report data": (".json",)}
+#: The kinds that keep their finished work in ``NAME.chunks`` beside the result while they
+#: run, and how such a folder is recognised as geardyn's.
+CHUNKS = {"sweep": is_chunk_folder, "readings": is_record_folder, "report data": is_record_folder}
 
 #: The HTML marker of a report page (read back by :func:`kind_of`).
 HTML_MARKER = f'<meta name="{KIND_KEY}" content="report page">'
@@ -47,8 +51,8 @@ HTML_MARKER = f'<meta name="{KIND_KEY}" content="report page">'
 @dataclass(frozen=True)
 class Target:
     """A path a command will write, its kind (a key of :data:`SUFFIXES`) and the option
-    that named it (for the error message). ``chunks``: a sweep keeps its finished chunks
-    in ``NAME.chunks`` beside the result while it runs."""
+    that named it (for the error message). ``chunks``: a sweep, the readings study and the
+    report keep their finished work in ``NAME.chunks`` beside the result while they run."""
 
     path: Path
     kind: str
@@ -144,8 +148,8 @@ def _check(t: Target, overwrite: bool) -> None:
             raise t.error(f"exists and is not a geardyn {t.kind} result; geardyn never replaces it: choose another name")
         if not overwrite:
             raise t.error(f"holds an earlier geardyn {t.kind} result; pass --overwrite to replace it")
-    if t.kind == "sweep" and os.path.lexists(t.chunks) and not is_chunk_folder(t.chunks):
-        raise InvalidParameter(t.option, f"{t.chunks} exists and is not a geardyn sweep store "
+    if t.kind in CHUNKS and os.path.lexists(t.chunks) and not CHUNKS[t.kind](t.chunks):
+        raise InvalidParameter(t.option, f"{t.chunks} exists and is not a geardyn store of finished work "
                                          "(or is damaged): remove it or choose another name")
 
 

@@ -11,15 +11,14 @@ import numpy as np
 from geardyn.analysis.classify import CHAOS_THRESHOLD, chaotic
 from geardyn.analysis.refine import locate
 from geardyn.analysis.sweep import SweepResult, sweep, transitions
-from geardyn.dynamics.models import ImpactFreeModel, ImpactModel
-from geardyn.parameters.calibration import calibrate
-from geardyn.parameters.dimensionless import DimensionlessParameters
+from geardyn.dynamics.readings import Reading
 from geardyn.parameters.published import published
 from geardyn.physics.gear import GearPair
 from geardyn.plotting.figures import png_bytes
 from geardyn.plotting.sweeps import bifurcation_figure
 from geardyn.report.alignment import WINDOW, align, read
 from geardyn.report.comparison import Check, Figure, Row, Section
+from geardyn.report.settings import RESOLUTIONS
 
 #: Section, swept parameter, range and fixed parameters of each table (paper 4.5-4.8).
 STUDIES = {
@@ -63,43 +62,49 @@ def _strict_rows(key: str, vary: str, span: float, found: dict[str, list[dict]],
     return [rows[i] for i in range(len(paper))] + extra, "; ".join(listing)
 
 
-def bifurcation_section(pair: GearPair, key: str, num: int, transient: int, samples: int, workers: int) -> Section:
+def bifurcation_section(pair: GearPair, key: str, num: int, transient: int, samples: int, workers: int | None,
+                        reading: Reading = Reading(), brief: bool = False) -> tuple[Section, dict[str, SweepResult]]:
+    """One of Tables 7-10 with both models of ``reading``: the sweeps, the strict rows and,
+    unless ``brief``, the internal checks and the figure; with the sweeps by model."""
     number, vary, (lo, hi), fixed = STUDIES[key]
-    base = DimensionlessParameters(backlash=1.0, restitution=calibrate(pair).restitution, **fixed)
+    base = reading.parameters(pair, **fixed)
     values = np.linspace(lo, hi, num)
-    models = {"impact": ImpactModel(), "impact-free": ImpactFreeModel()}
-    runs = {name: sweep(m, base, vary, values, transient=transient, samples=samples, lyapunov=True, executor=workers)[0]
-            for name, m in models.items()}
+    models = reading.models(pair)
+    runs = {name: sweep(m, base, vary, values, transient=transient, samples=samples, lyapunov=True, executor=workers,
+                        x0=reading.start)[0] for name, m in models.items()}
     found = {name: transitions(r) for name, r in runs.items()}
 
     def located(system: str, transition: dict):
-        return locate(models[system], base, runs[system], transition, transient, samples, tolerance=REFINE)
+        return locate(models[system], base, runs[system], transition, transient, samples, tolerance=REFINE,
+                      x0=reading.start)
 
     rows, listing = _strict_rows(key, vary, hi - lo, found, located)
+    text = (f"Sweep of {vary} over [{lo:g}, {hi:g}] with {num} values, fixed "
+            + ", ".join(f"{k} = {v:g}" for k, v in fixed.items() if k != vary)
+            + f", D = 1, e = {base.restitution:.4f}; {transient} transient + {samples} sampled mesh periods from "
+            f"{reading.start.label} at every value, top Lyapunov exponent from the tangent of the same run. The "
+            "comparison is strict: the paper's rows about each system and our transitions of that system are aligned "
+            "in order of the swept value, one to one (dynamic programming: the most matches, then the least total "
+            "distance), each match of a kind that fits the row's description and, for a change of period, with the "
+            f"periods it names, at most {WINDOW:g} of the span away. A matched transition is located by bisection "
+            f"between its two grid values to {REFINE:g} before its deviation is computed; a row without a match is "
+            f"missing. Matches: {listing or 'none'}.")
+    title = f"Effects of {vary} (section {number}, Table {key[5:]})"
+    if brief:
+        return Section(key, title, text, rows), runs
     checks = []
     for name, r in runs.items():
         periodic = r.period > 0
         ok = float(np.mean(r.tle[periodic] < CHAOS_THRESHOLD)) if periodic.any() else 1.0
         checks.append(Check(f"{name.capitalize()} system: the top Lyapunov exponent is not positive wherever a period is detected",
                             ok == 1.0, f"{100 * ok:.0f}% of {int(periodic.sum())} periodic values", claim=False))
-    text = (f"Sweep of {vary} over [{lo:g}, {hi:g}] with {num} values, fixed "
-            + ", ".join(f"{k} = {v:g}" for k, v in fixed.items() if k != vary)
-            + f", D = 1, e = {base.restitution:.4f}; {transient} transient + {samples} sampled mesh periods from rest "
-            "at every value, top Lyapunov exponent from the tangent of the same run. The comparison is strict: the "
-            "paper's rows about each system and our transitions of that system are aligned in order of the swept "
-            "value, one to one (dynamic programming: the most matches, then the least total distance), each match of a "
-            "kind that fits the row's description and, for a change of period, with the periods it names, at most "
-            f"{WINDOW:g} of the span away. A matched transition is located by bisection between its two grid values to "
-            f"{REFINE:g} before its deviation is computed; a row without a match is missing. Matches: "
-            f"{listing or 'none'}.")
     figure = Figure(f"Bifurcation (Poincare x) and top Lyapunov exponent diagrams over {vary}, both models",
                     png_bytes(bifurcation_figure({k: [v] for k, v in runs.items()}, vary)))
-    section = Section(key, f"Effects of {vary} (section {number}, Table {key[5:]})", text, rows, checks, [figure])
-    return section, runs
+    return Section(key, title, text, rows, checks, [figure]), runs
 
 
 def statement_checks(pair: GearPair, runs: dict[str, dict[str, SweepResult]], num: int, transient: int,
-                     samples: int, workers: int) -> Section:
+                     samples: int, workers: int, reading: Reading = Reading()) -> Section:
     """The paper's comparative statements of 4.5-4.8, each marked confirmed or not."""
     checks = []
     r8 = runs["table8"]
@@ -116,9 +121,9 @@ def statement_checks(pair: GearPair, runs: dict[str, dict[str, SweepResult]], nu
     checks.append(Check("4.7: at large damping the impact system is periodic", bool((r9.period[-len(r9.period) // 10:] > 0).all()),
                         f"periods at the largest damping values: {r9.period[-3:].tolist()}"))
     _, vary, (lo, hi), fixed = STUDIES["table7"]
-    base = DimensionlessParameters(backlash=1.0, restitution=calibrate(pair).restitution, **{**fixed, "load": 0.3})
-    heavy = sweep(ImpactModel(), base, vary, np.linspace(lo, hi, num), transient=transient, samples=samples,
-                  lyapunov=True, executor=workers)[0]
+    base = reading.parameters(pair, **{**fixed, "load": 0.3})
+    heavy = sweep(reading.models(pair)["impact"], base, vary, np.linspace(lo, hi, num), transient=transient,
+                  samples=samples, lyapunov=True, executor=workers, x0=reading.start)[0]
     light = runs["table7"]["impact"]
     checks.append(Check("4.5: with F = 0.3 the chaotic motion disappears", not _chaotic(heavy).any(),
                         f"chaotic at {int(_chaotic(heavy).sum())} of {num} frequencies (F = 0.1: {int(_chaotic(light).sum())})"))
@@ -127,13 +132,13 @@ def statement_checks(pair: GearPair, runs: dict[str, dict[str, SweepResult]], nu
                    "F = 0.3 for the first).", [], checks, [])
 
 
-def bifurcation_sections(pair: GearPair, quick: bool) -> list[Section]:
-    num, transient, samples, workers = (40, 200, 60, 2) if quick else (160, 300, 100, 2)
+def bifurcation_sections(pair: GearPair, quick: bool, reading: Reading = Reading(), workers: int = 2) -> list[Section]:
+    num, transient, samples = RESOLUTIONS[quick].sweep
     sections, runs = [], {}
     for key in STUDIES:
-        section, runs[key] = bifurcation_section(pair, key, num, transient, samples, workers)
+        section, runs[key] = bifurcation_section(pair, key, num, transient, samples, workers, reading)
         sections.append(section)
-    sections.append(statement_checks(pair, runs, num, transient, samples, workers))
+    sections.append(statement_checks(pair, runs, num, transient, samples, workers, reading))
     return sections
 
 

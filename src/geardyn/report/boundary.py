@@ -1,6 +1,6 @@
 """Report section of the paper's section 4.2: the boundary impact characteristics of
 Table 6 at the tooth surface and tooth back boundaries, each statement tested on the
-impact model (``ImpactModel()``, calibrated restitution).
+impact model of the report's reading (:class:`~geardyn.dynamics.readings.Reading`).
 
 Collision force = |v_in| of each boundary impact (the dimensionless momentum, our reading),
 maximum impact force = F_max of the impact log (see :mod:`geardyn.analysis.boundary`).
@@ -20,8 +20,7 @@ from geardyn.analysis.boundary import (
     collision_force_correlation,
     suppression_threshold,
 )
-from geardyn.dynamics.models import ImpactModel
-from geardyn.parameters.calibration import calibrate
+from geardyn.dynamics.readings import Reading
 from geardyn.parameters.dimensionless import DimensionlessParameters
 from geardyn.parameters.published import published
 from geardyn.physics.gear import GearPair
@@ -76,17 +75,18 @@ def _figure(load: BoundarySweep, error: BoundarySweep, thresholds: dict) -> byte
     return png_bytes(fig)
 
 
-def boundary_section(pair: GearPair, quick: bool) -> Section:
-    """The four statements of Table 6, each for the tooth surface and the tooth back."""
+def boundary_section(pair: GearPair, quick: bool, reading: Reading = Reading()) -> Section:
+    """The four statements of Table 6, each for the tooth surface and the tooth back, with
+    the impact model of ``reading`` (every run from rest)."""
     t6 = published()["table6"]
-    e = calibrate(pair).restitution
-    model = ImpactModel()
+    e = reading.restitution(pair)
+    model = reading.models(pair)["impact"]
     transient, periods = (300, 100) if quick else (500, 200)
     n_load, n_error, n_omega = (26, 21, 21) if quick else (101, 81, 81)
     run = {"periods": periods, "transient": transient}
 
     def params(**kw) -> DimensionlessParameters:
-        return DimensionlessParameters(backlash=1.0, restitution=e, **kw)
+        return reading.parameters(pair, **kw)
 
     rows: list[Row] = []
     checks: list[Check] = []

@@ -97,6 +97,18 @@ class Figure:
     png: bytes
 
 
+@dataclass(frozen=True)
+class Table:
+    """A table of our own (not compared with the paper's numbers): caption, header, rows of text."""
+
+    caption: str
+    header: list[str]
+    rows: list[list[str]]
+
+    def record(self) -> dict:
+        return {"caption": self.caption, "header": self.header, "rows": self.rows}
+
+
 @dataclass
 class Section:
     """A section of the report (one table or figure group of the paper)."""
@@ -107,6 +119,7 @@ class Section:
     rows: list[Row] = field(default_factory=list)
     checks: list[Check] = field(default_factory=list)
     figures: list[Figure] = field(default_factory=list)
+    tables: list[Table] = field(default_factory=list)
 
     def counts(self) -> dict:
         """What the section compares and how much of it holds (:func:`counts`)."""
@@ -115,7 +128,7 @@ class Section:
     def record(self) -> dict:
         return {"key": self.key, "title": self.title, "text": self.text,
                 "rows": [r.record() for r in self.rows], "checks": [c.record() for c in self.checks],
-                "figures": [f.caption for f in self.figures]}
+                "figures": [f.caption for f in self.figures], "tables": [t.record() for t in self.tables]}
 
 
 def counts(rows: list[Row], checks: list[Check]) -> dict:

@@ -5,13 +5,21 @@ from __future__ import annotations
 
 import numpy as np
 
-from geardyn.parameters.calibration import calibrate
+from geardyn.dynamics.readings import Reading
 from geardyn.parameters.paper import PAPER_POWER_W
 from geardyn.parameters.published import published
+from geardyn.physics.contact import ContactStiffness
 from geardyn.physics.gear import GearPair
 from geardyn.physics.impact import energy_impact, energy_impact_history, impulse_impact
 from geardyn.physics.operating import OperatingPoint
-from geardyn.physics.switching import STAGES, SWITCHES, cycle_force, switching_impacts, switching_instants
+from geardyn.physics.switching import (
+    STAGES,
+    SWITCHES,
+    SwitchingReading,
+    cycle_force,
+    switching_impacts,
+    switching_instants,
+)
 from geardyn.plotting.figures import png_bytes
 from geardyn.plotting.meshing import cycle_force_figure, impact_history_figure
 from geardyn.report.comparison import Check, Figure, Row, Section
@@ -21,9 +29,10 @@ def _rows(table: str, label: str, ours, paper, unit: str, tolerance: float | Non
     return [Row(table, f"{label} at {k}", float(o), unit, float(p), tolerance) for k, o, p in zip(keys, ours, paper)]
 
 
-def table2_section(pair: GearPair) -> Section:
+def table2_section(pair: GearPair, reading: Reading = Reading(), brief: bool = False) -> Section:
+    """Table 2 with the calibration of ``reading`` (its K); unless ``brief``, the figure."""
     t2 = published()["table2"]
-    cal = calibrate(pair)
+    cal = reading.calibration(pair)
     law, m = cal.energy_law(), pair.equivalent_mass
     velocities = [float(v) for v in t2["velocity_m_per_s"]]
     energy = [energy_impact(law, m, v) for v in velocities]
@@ -54,23 +63,27 @@ def table2_section(pair: GearPair) -> Section:
               bool(np.all(np.diff(fe) > 0) and np.all(np.diff(fi) > 0) and np.all(np.diff(te) < 0) and np.all(np.diff(ti) < 0)),
               "monotonic over 1-4 m/s"),
     ]
-    histories = {f"{v:g} m/s": energy_impact_history(law, m, v) for v in velocities}
+    meaning = {ContactStiffness.MESH: "the single-tooth-zone mean mesh stiffness, read as the paper's k(t)",
+               ContactStiffness.PAIR: "the entering pair's own stiffness at mesh-in"}[cal.stiffness]
     text = (f"Calibration (each fitted once to one number): restitution e = {cal.restitution:.4f} "
-            f"({cal.law.value}) from the energy force at 1 m/s, with K = k(t) = {cal.contact_stiffness:.4e} "
-            f"(the single-tooth mean mesh stiffness, read as the paper's contact coefficient); the impulse "
-            f"method's Hertz coefficient {cal.impulse_stiffness:.4e} N/m^1.5 from its duration at 1 m/s. "
-            "Those two cells show 0% by construction; every other number is a prediction.")
-    return Section("table2", "Energy method versus impulse method (section 3.3, Table 2)", text, rows, checks,
-                   [Figure("Integrated impact force histories of the energy method at the calibrated restitution",
-                           png_bytes(impact_history_figure(histories)))])
+            f"({cal.law.value}) from the energy force at 1 m/s, with K = {cal.contact_stiffness:.4e} N/m^(10/9) "
+            f"({meaning}); the impulse method's Hertz coefficient {cal.impulse_stiffness:.4e} N/m^1.5 from its "
+            "duration at 1 m/s. Those two cells show 0% by construction; every other number is a prediction.")
+    figures = [] if brief else [Figure(
+        "Integrated impact force histories of the energy method at the calibrated restitution",
+        png_bytes(impact_history_figure({f"{v:g} m/s": energy_impact_history(law, m, v) for v in velocities})))]
+    return Section("table2", "Energy method versus impulse method (section 3.3, Table 2)", text, rows, checks, figures)
 
 
-def switching_section(pair: GearPair) -> Section:
+def switching_section(pair: GearPair, reading: Reading = Reading(), brief: bool = False) -> Section:
+    """Tables 3-5 with the K, calibration and peak reading of ``reading``; unless
+    ``brief``, the force-time figure."""
     pub = published()
     t3, t4, t5 = pub["table3"], pub["table4"], pub["table5"]
-    cal = calibrate(pair)
+    cal = reading.calibration(pair)
     speeds = [float(n) for n in t3["speed_rpm"]]
-    cycles = {n: switching_impacts(pair, OperatingPoint(n, PAPER_POWER_W), cal.restitution, cal.law) for n in speeds}
+    cycles = {n: switching_impacts(pair, OperatingPoint(n, PAPER_POWER_W), cal.restitution, cal.law,
+                                   stiffness=reading.impact_stiffness, reading=reading.peak) for n in speeds}
     keys = [f"{n:g} r/min" for n in speeds]
     columns = {"mesh_in_impact": "mesh_in_impact", "double_mesh_in": "double_mesh", "double_to_single_impact":
                "double_to_single_impact", "single_mesh": "single_mesh", "single_to_double_impact":
@@ -108,13 +121,19 @@ def switching_section(pair: GearPair) -> Section:
               all(abs(ratio[k] / 4 - 1) < 0.15 for k in ("double_to_single", "single_to_double")),
               ", ".join(f"{k} {ratio[k]:.2f}" for k in ("double_to_single", "single_to_double"))),
     ]
+    peaks = {SwitchingReading.COUPLED: "the pair's dynamic meshing force on the loaded side of the switch + the "
+                                       "impact force", SwitchingReading.PULSE: "the impact force alone",
+             SwitchingReading.UNSHARED: "the pair's force where it does not share the load + the impact force"}
+    text = (f"Approach velocity from the energy of the sudden force mutation on the contact spring (K by the "
+            f"{reading.impact_stiffness.value} reading), impact by the energy method at the calibrated restitution "
+            f"{cal.restitution:.4f}, peak of the coupled force = {peaks[reading.peak]} (docs/model.md, readings 10 and "
+            "17). Meshing stages follow from geometry; impact stages are the impact durations.")
+    title = "Seven stages of a meshing cycle and the switching impacts (section 3.5, Tables 3-5)"
+    if brief:
+        return Section("switching", title, text, rows, checks)
     labels = {n: f"{n:g} r/min, {PAPER_POWER_W:g} W" for n in speeds}
     fig = cycle_force_figure({labels[n]: cycle_force(pair, cycles[n]) for n in speeds},
                              {labels[n]: switching_instants(pair, OperatingPoint(n, PAPER_POWER_W)) for n in speeds})
-    text = ("Approach velocity from the energy of the sudden force mutation on the contact spring, impact by the "
-            "energy method at the calibrated restitution, peak of the coupled force = the pair's dynamic meshing "
-            "force on the loaded side of the switch + the impact force (docs/model.md, reading 10). Meshing "
-            "stages follow from geometry; impact stages are the impact durations.")
-    return Section("switching", "Seven stages of a meshing cycle and the switching impacts (section 3.5, Tables 3-5)",
-                   text, rows, checks, [Figure("Dynamic meshing force and coupled dynamic + impact force over one "
-                                               "meshing cycle at 800 W (zooms: +-4 us around each switch)", png_bytes(fig))])
+    return Section("switching", title, text, rows, checks,
+                   [Figure("Dynamic meshing force and coupled dynamic + impact force over one meshing cycle at 800 W "
+                           "(zooms: +-4 us around each switch)", png_bytes(fig))])

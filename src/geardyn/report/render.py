@@ -111,6 +111,11 @@ def _section_html(s: Section) -> str:
                      "<th>deviation</th><th>tolerance</th></tr>")
         parts.extend(_row_html(r) for r in s.rows)
         parts.append("</table>")
+    for t in s.tables:
+        parts.append(f"<table><caption>{html.escape(t.caption)}</caption><tr>"
+                     + "".join(f"<th>{html.escape(h)}</th>" for h in t.header) + "</tr>")
+        parts.extend("<tr>" + "".join(f"<td>{html.escape(c)}</td>" for c in row) + "</tr>" for row in t.rows)
+        parts.append("</table>")
     parts += _checks_html("Statements of the paper", [c for c in s.checks if c.claim], ("confirmed", "not confirmed"))
     parts += _checks_html("Consistency checks of our own", [c for c in s.checks if not c.claim], ("passed", "failed"))
     for f in s.figures:

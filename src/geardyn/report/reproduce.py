@@ -23,20 +23,21 @@ from geardyn.report.meshing import (
     stiffness_section,
 )
 from geardyn.report.render import write_report
+from geardyn.report.settings import RESOLUTIONS
 
 
 def _sections(quick: bool) -> list[tuple[str, Callable[[], Section | list[Section]]]]:
     pair = table1_pair()
-    samples = 400 if quick else 2000
+    res = RESOLUTIONS[quick]
     return [
         ("geometry and zones", lambda: geometry_section(pair)),
-        ("mesh stiffness", lambda: stiffness_section(pair, samples)),
-        ("load sharing", lambda: load_sharing_section(pair, samples)),
-        ("friction", lambda: friction_section(pair, samples + 1)),
+        ("mesh stiffness", lambda: stiffness_section(pair, res.samples)),
+        ("load sharing", lambda: load_sharing_section(pair, res.samples)),
+        ("friction", lambda: friction_section(pair, res.samples + 1)),
         ("impact methods (Table 2)", lambda: table2_section(pair)),
         ("switching impacts (Tables 3-5)", lambda: switching_section(pair)),
-        ("Cases 1-4 (section 4.3)", lambda: cases_section(pair, *((200, 60) if quick else (600, 200)))),
-        ("transient (sections 4.4, 4.7)", lambda: transient_section(pair, 400 if quick else 1000)),
+        ("Cases 1-4 (section 4.3)", lambda: cases_section(pair, *res.cases)),
+        ("transient (sections 4.4, 4.7)", lambda: transient_section(pair, res.transient)),
         ("boundary impacts (Table 6)", lambda: boundary_section(pair, quick)),
         ("bifurcation diagrams (Tables 7-10)", lambda: bifurcation_sections(pair, quick)),
     ]

@@ -342,16 +342,16 @@ def test_tasks_go_to_the_executor_and_progress_counts_every_value(serial):
 
 
 def test_local_workers_are_a_process_pool_that_ends_with_its_parent():
-    pool, own = sweep_module._executor(2)
+    pool, own = sweep_module.open_executor(2)
     try:
         assert isinstance(pool, concurrent.futures.ProcessPoolExecutor) and own
         assert pool._initializer is sweep_module._end_with_parent
     finally:
         pool.shutdown()
-    assert sweep_module._executor(1) == (None, True)
-    assert sweep_module._executor(None) == (None, False)
+    assert sweep_module.open_executor(1) == (None, True)
+    assert sweep_module.open_executor(None) == (None, False)
     with pytest.raises(InvalidParameter) as info:
-        sweep_module._executor(sweep_module.MAX_WORKERS + 1)
+        sweep_module.open_executor(sweep_module.MAX_WORKERS + 1)
     assert info.value.field == "workers"
 
 

@@ -1,0 +1,126 @@
+"""A reading of the paper: one choice for each of its ambiguous parts that shape the
+results of sections 3 and 4 (docs/model.md, readings 10 and 13-20), as one value.
+
+A :class:`Reading` names the contact coefficient K of the impacts (which sets the Table 2
+calibration of the restitution and the switching pulses' durations), the peak of the
+coupled switching force (Table 5 only: the dynamic models add the impact force to the
+pair's elastic force, whatever the peak reading), the boundary law and the restitution
+of the boundary impacts, the damping rule, the switching pulses (their time base, or
+none), friction, the stiffness representation and where a run starts. It builds the two
+models and the calibration that every report section and the readings study use, so that
+a section computed with a reading is the section of that reading and nothing else.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+from functools import cache
+
+from geardyn.dynamics.codes import BoundaryLaw, DampingRule, PulseTime, StartState
+from geardyn.dynamics.models import ImpactFreeModel, ImpactModel, MeshExcitation, StiffnessModel, start_point
+from geardyn.parameters.calibration import Calibration, calibrate
+from geardyn.parameters.dimensionless import DimensionlessParameters
+from geardyn.physics.contact import CONTACT_RANGES, ContactStiffness
+from geardyn.physics.errors import InvalidParameter
+from geardyn.physics.gear import GearPair
+from geardyn.physics.switching import SwitchingReading
+
+#: The switching pulses of a reading: their time base (``codes.PulseTime`` labels) or none.
+PULSES = ("reference", "model", "off")
+
+
+@dataclass(frozen=True)
+class Reading:
+    """One combination of readings (the defaults: the readings the report uses).
+
+    ``impact_stiffness``: K of the impacts, ``mesh`` or ``pair`` (reading 17);
+    ``peak``: the peak of the coupled switching force, a ``SwitchingReading`` (reading 10);
+    ``boundary_law`` and ``boundary_restitution`` (None: the calibrated restitution) of the
+    boundary impacts (readings 14, 15, 19); ``damping_rule`` (reading 18); ``pulses``:
+    ``reference`` or ``model`` time base of the switching pulses, or ``off`` (reading 20);
+    ``friction`` factors on or off; ``stiffness``: ``tvms`` or ``square``; ``start``:
+    rest or static contact."""
+
+    impact_stiffness: ContactStiffness = ContactStiffness.MESH
+    peak: SwitchingReading = SwitchingReading.COUPLED
+    boundary_law: BoundaryLaw = BoundaryLaw.FORCE
+    boundary_restitution: float | None = None
+    damping_rule: DampingRule = DampingRule.SHARED
+    pulses: str = "reference"
+    friction: bool = True
+    stiffness: StiffnessModel = StiffnessModel.TVMS
+    start: StartState = StartState.REST
+
+    def __post_init__(self) -> None:
+        for name, kind in (("impact_stiffness", ContactStiffness), ("peak", SwitchingReading),
+                           ("stiffness", StiffnessModel)):
+            try:
+                object.__setattr__(self, name, kind(getattr(self, name)))
+            except ValueError:
+                raise InvalidParameter(name, f"must be one of {', '.join(m.value for m in kind)}, "
+                                             f"got {getattr(self, name)!r}") from None
+        if self.impact_stiffness is ContactStiffness.PALMGREN:
+            raise InvalidParameter("impact_stiffness", "a reading calibrates K as a mesh stiffness: mesh or pair")
+        for name, codes in (("boundary_law", BoundaryLaw), ("damping_rule", DampingRule), ("start", StartState)):
+            object.__setattr__(self, name, codes.parse(getattr(self, name), name))
+        if self.pulses not in PULSES:
+            raise InvalidParameter("pulses", f"must be one of {', '.join(PULSES)}, got {self.pulses!r}")
+        if not isinstance(self.friction, bool):
+            raise InvalidParameter("friction", f"must be true or false, got {self.friction!r}")
+        if self.boundary_restitution is not None:
+            object.__setattr__(self, "boundary_restitution",
+                               CONTACT_RANGES["restitution"].check("boundary_restitution", self.boundary_restitution))
+
+    def changes(self) -> dict:
+        """The readings that differ from the defaults, as labels (name -> label)."""
+        default = Reading()
+        return {f.name: _label(getattr(self, f.name)) for f in dataclasses.fields(self)
+                if getattr(self, f.name) != getattr(default, f.name)}
+
+    @property
+    def label(self) -> str:
+        """A short name: the changes from the default reading, or ``default``."""
+        return ", ".join(f"{name.replace('_', ' ')} {value}" for name, value in self.changes().items()) or "default"
+
+    def record(self) -> dict:
+        """Every reading by name, as labels."""
+        return {f.name: _label(getattr(self, f.name)) for f in dataclasses.fields(self)}
+
+    def calibration(self, pair: GearPair) -> Calibration:
+        """The Table 2 calibration with this reading's K."""
+        return calibrate(pair, stiffness=self.impact_stiffness)
+
+    def restitution(self, pair: GearPair) -> float:
+        """The calibrated restitution (the switching impacts', and the boundary impacts'
+        unless ``boundary_restitution`` is given)."""
+        return self.calibration(pair).restitution
+
+    def models(self, pair: GearPair) -> dict[str, ImpactModel | ImpactFreeModel]:
+        """The impact model and the impact-free model of this reading on ``pair``."""
+        return _models(self, pair)
+
+    def parameters(self, pair: GearPair, **values) -> DimensionlessParameters:
+        """Dimensionless parameters ``values`` with D = 1 (unless given) and the calibrated
+        restitution."""
+        return DimensionlessParameters(**{"backlash": 1.0, **values, "restitution": self.restitution(pair)})
+
+    def start_state(self, model, params: DimensionlessParameters) -> tuple[float, float]:
+        """The initial state of a run of ``model`` at ``params``."""
+        return start_point(model, params, self.start)
+
+
+@cache
+def _models(reading: Reading, pair: GearPair) -> dict[str, ImpactModel | ImpactFreeModel]:
+    excitation = MeshExcitation(pair=pair, stiffness=reading.stiffness, friction=reading.friction)
+    pulses = {"switching": False} if reading.pulses == "off" else {"pulse_time": PulseTime.parse(reading.pulses)}
+    impact = ImpactModel(excitation, impact_stiffness=reading.impact_stiffness, boundary_law=reading.boundary_law,
+                         boundary_restitution=reading.boundary_restitution, damping_rule=reading.damping_rule,
+                         **pulses)
+    return {"impact": impact, "impact-free": ImpactFreeModel(excitation)}
+
+
+def _label(value):
+    if hasattr(value, "label"):
+        return value.label
+    return value.value if hasattr(value, "value") else value

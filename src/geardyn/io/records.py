@@ -1,0 +1,81 @@
+"""A resumable folder of JSON records, one file per finished piece of work.
+
+A long study made of independent pieces (the readings study: one piece per reading)
+writes each piece's record as soon as it is finished, atomically, into a folder marked as
+geardyn's with a fingerprint of the study. Opening the folder again with the same
+fingerprint returns the finished records, so an interrupted study resumes and loses
+nothing; a different fingerprint is an error (never a silent mix), a record that cannot be
+read is an error that says how to start again, and a folder that geardyn did not make is
+never written to or removed.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import shutil
+from pathlib import Path
+
+from geardyn.io.files import write_text_atomic
+from geardyn.physics.errors import InvalidParameter
+
+#: The file that marks a record folder as geardyn's and holds its fingerprint.
+MARKER = "geardyn-records.json"
+
+
+def key_of(item: dict) -> str:
+    """A stable file-name key of a JSON-able description of one piece of work."""
+    return hashlib.sha256(json.dumps(item, sort_keys=True, default=str).encode()).hexdigest()[:20]
+
+
+def is_record_folder(path: str | Path) -> bool:
+    """A folder that a :class:`RecordFolder` made: its marker names a fingerprint."""
+    marker = Path(path) / MARKER
+    if Path(path).is_symlink() or not marker.is_file():
+        return False
+    try:
+        return isinstance(json.loads(marker.read_text(encoding="utf-8")).get("fingerprint"), str)
+    except (OSError, ValueError, AttributeError):
+        return False
+
+
+class RecordFolder:
+    """The finished records of a study described by ``description`` (JSON-able), in
+    ``path``, one ``KEY.json`` per piece."""
+
+    def __init__(self, path: str | Path, description: dict):
+        self.path = Path(path)
+        fingerprint = key_of(description)
+        if self.path.exists():
+            if not is_record_folder(self.path):
+                raise InvalidParameter("out", f"{self.path} is in the way and is not a folder of geardyn's records; "
+                                              "remove it or choose another --out")
+            if json.loads((self.path / MARKER).read_text(encoding="utf-8"))["fingerprint"] != fingerprint:
+                raise InvalidParameter("out", f"{self.path} holds the records of a different study; remove it or "
+                                              "choose another --out")
+        else:
+            self.path.mkdir(parents=True)
+            write_text_atomic(self.path / MARKER, json.dumps({"fingerprint": fingerprint,
+                                                              "description": description}, default=str))
+
+    def get(self, key: str) -> dict | None:
+        """The finished record of ``key``, or None."""
+        file = self.path / f"{key}.json"
+        if not file.is_file():
+            return None
+        try:
+            return json.loads(file.read_text(encoding="utf-8"))
+        except (OSError, ValueError) as exc:
+            raise InvalidParameter("out", f"the record {file} cannot be read ({type(exc).__name__}); remove "
+                                          f"{self.path} to start the study again") from None
+
+    def put(self, key: str, record: dict) -> None:
+        """Write the record of ``key`` (atomically)."""
+        write_text_atomic(self.path / f"{key}.json", json.dumps(record))
+
+
+def remove_record_folder(path: str | Path) -> None:
+    """Remove a finished study's record folder (only a record folder: nothing else is ever
+    touched)."""
+    if is_record_folder(path):
+        shutil.rmtree(path)

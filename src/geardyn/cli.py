@@ -798,8 +798,9 @@ def readings(quick: Annotated[bool, typer.Option("--quick", help="the quick grid
         outcome["plot"] = str(plot)
     rows = [[r["label"], *(f"{r['scores'][g][0]}/{r['scores'][g][1]}" for g in GROUPS),
              f"{100 * transition_share(r):.0f}%"] for r in outcome["readings"]]
-    _emit(outcome, as_json, _table(f"readings study: chosen {outcome['chosen']['label']}; goal met by "
-                                   f"{len(outcome['goal_met'])}", ["reading", *GROUPS, "Tables 7-10"], rows))
+    short = [g.replace("Tables ", "T").replace("Table ", "T").replace("Cases ", "C") for g in GROUPS]
+    _emit(outcome, as_json, _table(f"readings study (within tolerance / judged): chosen {outcome['chosen']['label']}; "
+                                   f"goal met by {len(outcome['goal_met'])}", ["reading", *short, "T7-10"], rows))
 
 
 @app.command()
@@ -816,7 +817,7 @@ def reproduce(out_dir: Annotated[Path, typer.Option("--out", help="directory for
            overwrite=overwrite)
     if not as_json:
         _say(f"reproducing the paper into {out_dir}/ (expected time on 2 cores: "
-             f"{'about 20 s' if quick else 'about 1 minute'})")
+             f"{'under a minute' if quick else 'about 20 minutes, most of it the readings study'})")
     with Progress(console=err, transient=True, disable=as_json or not err.is_terminal) as bar:
         task = bar.add_task("reproducing", total=None)
 

@@ -68,12 +68,12 @@ PulseTimeOpt = Annotated[PulseTimeChoice | None, typer.Option(
     "--pulse-time", help="time base of the switching pulses' width: reference (the reference operating point, "
                          f"the default) or model (the model's own time scale); {IMPACT_ONLY_HELP}")]
 BoundaryLawOpt = Annotated[BoundaryLawChoice | None, typer.Option(
-    "--boundary-law", help=f"what happens at x = +-D reached from the backlash (default: force); {IMPACT_ONLY_HELP}")]
+    "--boundary-law", help=f"what happens at x = +-D reached from the backlash (default: rebound); {IMPACT_ONLY_HELP}")]
 BoundaryRestitutionOpt = Annotated[float | None, typer.Option(
     "--boundary-restitution", help="restitution of the boundary impacts in (0, 1] (default: --restitution); "
                                    f"{IMPACT_ONLY_HELP}")]
 DampingRuleOpt = Annotated[DampingRuleChoice | None, typer.Option(
-    "--damping-rule", help=f"damping term of the impact model (default: shared); {IMPACT_ONLY_HELP}")]
+    "--damping-rule", help=f"damping term of the impact model (default: per-pair); {IMPACT_ONLY_HELP}")]
 DampingInBacklashOpt = Annotated[bool | None, typer.Option(
     "--damping-in-backlash/--no-damping-in-backlash", help=f"damping in the backlash (default: on); {IMPACT_ONLY_HELP}")]
 LawOpt = Annotated[HysteresisLaw | None, typer.Option(

@@ -322,7 +322,7 @@ def test_reproduce_table_counts_the_papers_claims_apart(runner, tmp_path, monkey
                         Check("Own", True, "e", claim=False), Check("Own", True, "e", claim=False),
                         Check("Own, fails", False, "e", claim=False)])
 
-    monkeypatch.setattr(rp, "_sections", lambda quick: [("a", built)])
+    monkeypatch.setattr(rp, "_sections", lambda quick, store, step: [("a", built)])
     result = run(runner, "reproduce", "--quick", "--out", tmp_path / "rep")
     assert result.exit_code == 0, (result.output, result.exception)
     lines = [line.replace("│", " ").split() for line in result.stdout.splitlines()]      # the table's cells

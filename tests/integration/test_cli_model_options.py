@@ -24,10 +24,12 @@ BIFURCATION = ("bifurcation", "--model", "impact", "--vary", "omega", "--start",
                "--transient", "5", "--samples", "5")
 MAP = ("map", "--vary", "omega,load", "--start", "1.0,0.1", "--stop", "1.2,0.2", "--num", "2,2", "--transient", "5",
        "--samples", "5")
-IMPACT_FLAGS = ("--boundary-law", "rebound", "--damping-rule", "per-pair", "--no-switching", "--pulse-time", "model",
-                "--boundary-restitution", "0.7", "--no-damping-in-backlash", "--law", "hunt-crossley")
-EXPECTED = {"boundary_law": "rebound", "damping_rule": "per-pair", "switching": False, "pulse_time": "model",
-            "boundary_restitution": 0.7, "damping_in_backlash": False, "hysteresis": "hunt-crossley"}
+IMPACT_FLAGS = ("--boundary-law", "force", "--damping-rule", "shared", "--no-switching", "--pulse-time", "model",
+                "--impact-stiffness", "pair", "--boundary-restitution", "0.7", "--no-damping-in-backlash", "--law",
+                "hunt-crossley")
+EXPECTED = {"boundary_law": "force", "damping_rule": "shared", "switching": False, "pulse_time": "model",
+            "impact_stiffness": "pair", "boundary_restitution": 0.7, "damping_in_backlash": False,
+            "hysteresis": "hunt-crossley"}
 
 
 @pytest.fixture(scope="module")
@@ -109,9 +111,13 @@ def test_bad_model_options_are_one_line_naming_the_option(runner, tmp_path, comm
     assert not out.exists()
 
 
-#: Case 2 of the paper (F 0.08, xi 0.5, eps 0.12), short: boundary impacts on the tooth
-#: surface in every period, so that every reading of the impact model shows.
-CASE2 = ("simulate", "--load", "0.08", "--damping", "0.5", "--periods", "3", "--transient", "20")
+#: Case 2 of the paper (F 0.08, xi 0.5, eps 0.12), short, with the force law and the shared
+#: damping (readings.ARGUED): boundary impacts on the tooth surface in every period and
+#: entries into meshing, so that every reading of the impact model shows (under the default
+#: rebound law the teeth mesh only after a chattering sequence sticks, and the switching
+#: pulses barely touch Case 2).
+CASE2 = ("simulate", "--load", "0.08", "--damping", "0.5", "--periods", "3", "--transient", "20",
+         "--boundary-law", "force", "--damping-rule", "shared")
 
 
 @pytest.fixture(scope="module")
@@ -123,6 +129,7 @@ def case2_default(runner):
     ("--boundary-law", "rebound"), ("--boundary-law", "absorb"), ("--boundary-law", "paper"),
     ("--damping-rule", "per-pair"), ("--damping-rule", "uniform"), ("--boundary-restitution", "0.7"),
     ("--no-damping-in-backlash",), ("--no-switching",), ("--law", "flores"), ("--pulse-time", "model"),
+    ("--impact-stiffness", "pair"),
 ], ids=" ".join)
 def test_every_reading_of_the_impact_model_reaches_the_integration(runner, case2_default, flag):
     """Each flag changes the trajectory of Case 2 (the state after 23 periods), so the

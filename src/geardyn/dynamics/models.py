@@ -301,16 +301,17 @@ class ImpactModel:
     (``impact_stiffness``, reading 17), the boundary law, the restitution of the boundary
     impacts (None: the parameters' restitution, which the switching pulses use), the
     hysteresis law of the impact force, the damping rule and whether damping acts in the
-    backlash."""
+    backlash. The defaults are the reading that the protocol of issue 12 chose (docs/model.md
+    9): the rebound law and the per-pair damping of the printed equation."""
 
     excitation: MeshExcitation = field(default_factory=MeshExcitation)
     switching: bool = True
     pulse_time: PulseTime = PulseTime.REFERENCE
     impact_stiffness: ContactStiffness = ContactStiffness.MESH
-    boundary_law: BoundaryLaw = BoundaryLaw.FORCE
+    boundary_law: BoundaryLaw = BoundaryLaw.REBOUND
     boundary_restitution: float | None = None
     hysteresis: HysteresisLaw = HysteresisLaw.LANKARANI_NIKRAVESH
-    damping_rule: DampingRule = DampingRule.SHARED
+    damping_rule: DampingRule = DampingRule.PER_PAIR
     damping_in_backlash: bool = True
     name: str = field(default="impact", init=False)
 

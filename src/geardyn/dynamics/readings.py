@@ -28,11 +28,14 @@ from geardyn.physics.switching import SwitchingReading
 
 #: The switching pulses of a reading: their time base (``codes.PulseTime`` labels) or none.
 PULSES = ("reference", "model", "off")
+#: The model whose options are the default reading's (one place for the defaults).
+_DEFAULT = ImpactModel()
 
 
 @dataclass(frozen=True)
 class Reading:
-    """One combination of readings (the defaults: the readings the report uses).
+    """One combination of readings (the defaults: the default options of ``ImpactModel``,
+    the readings the report uses).
 
     ``impact_stiffness``: K of the impacts, ``mesh`` or ``pair`` (reading 17);
     ``peak``: the peak of the coupled switching force, a ``SwitchingReading`` (reading 10);
@@ -42,14 +45,14 @@ class Reading:
     ``friction`` factors on or off; ``stiffness``: ``tvms`` or ``square``; ``start``:
     rest or static contact."""
 
-    impact_stiffness: ContactStiffness = ContactStiffness.MESH
+    impact_stiffness: ContactStiffness = _DEFAULT.impact_stiffness
     peak: SwitchingReading = SwitchingReading.COUPLED
-    boundary_law: BoundaryLaw = BoundaryLaw.FORCE
-    boundary_restitution: float | None = None
-    damping_rule: DampingRule = DampingRule.SHARED
-    pulses: str = "reference"
-    friction: bool = True
-    stiffness: StiffnessModel = StiffnessModel.TVMS
+    boundary_law: BoundaryLaw = _DEFAULT.boundary_law
+    boundary_restitution: float | None = _DEFAULT.boundary_restitution
+    damping_rule: DampingRule = _DEFAULT.damping_rule
+    pulses: str = _DEFAULT.pulse_time.label
+    friction: bool = _DEFAULT.excitation.friction
+    stiffness: StiffnessModel = _DEFAULT.excitation.stiffness
     start: StartState = StartState.REST
 
     def __post_init__(self) -> None:
@@ -108,6 +111,12 @@ class Reading:
     def start_state(self, model, params: DimensionlessParameters) -> tuple[float, float]:
         """The initial state of a run of ``model`` at ``params``."""
         return start_point(model, params, self.start)
+
+
+#: The readings docs/model.md 7.3 argues for, the defaults until the study of issue 12 chose
+#: others (section 9): the force law and the shared damping; kept to compare with earlier
+#: results, and the reading the kernel's tests of entries and rebounds are written on.
+ARGUED = Reading(boundary_law=BoundaryLaw.FORCE, damping_rule=DampingRule.SHARED)
 
 
 @cache

@@ -60,14 +60,14 @@ TRANSITION_TABLES = ("Table 7", "Table 8", "Table 9", "Table 10")
 
 #: The declared grid: the full factorial of the four readings that change the most (K with
 #: its calibration, the boundary law, the boundary restitution, the damping rule), then on
-#: each K the one-at-a-time variations of the others.
+#: the default reading with each K the one-at-a-time variations of the others.
 CORE = {"impact_stiffness": ("mesh", "pair"), "boundary_law": ("force", "paper", "rebound", "absorb"),
         "boundary_restitution": (None, 0.9, 0.95), "damping_rule": ("shared", "per-pair", "uniform")}
 VARIATIONS = ({"pulses": "model"}, {"pulses": "off"}, {"friction": False}, {"stiffness": "square"},
               {"start": "contact"}, {"peak": "pulse"}, {"peak": "unshared"})
 #: The quick grid (``reproduce --quick``): the default and one change of each kind.
-QUICK = ({}, {"impact_stiffness": "pair"}, {"boundary_restitution": 0.95}, {"damping_rule": "per-pair"},
-         {"boundary_law": "rebound"}, {"peak": "unshared"})
+QUICK = ({}, {"impact_stiffness": "pair"}, {"boundary_restitution": 0.95}, {"damping_rule": "shared"},
+         {"boundary_law": "force"}, {"peak": "unshared"})
 
 
 def declared_grid(quick: bool = False) -> list[Reading]:
@@ -177,7 +177,7 @@ def study(quick: bool = False, readings: list[Reading] | None = None, executor=2
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", GeardynWarning)
         return [{"reading": r.record(), "label": r.label, "changes": r.changes(),
-                 "scores": {**impact_scores(pair, r), **done[_dynamic(r)]["scores"]},
+                 "scores": {g: list(v) for g, v in {**impact_scores(pair, r), **done[_dynamic(r)]["scores"]}.items()},
                  **{k: done[_dynamic(r)][k] for k in ("motions", "error", "elapsed_s")}} for r in readings]
 
 

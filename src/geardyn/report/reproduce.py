@@ -8,7 +8,10 @@ import warnings
 from collections.abc import Callable
 from pathlib import Path
 
+from geardyn.analysis.store import chunk_folder
+from geardyn.dynamics.readings import Reading
 from geardyn.io.datasets import pair_record
+from geardyn.io.records import remove_record_folder
 from geardyn.parameters.paper import table1_pair
 from geardyn.physics.errors import GeardynWarning
 from geardyn.report.bifurcation import bifurcation_sections
@@ -22,13 +25,23 @@ from geardyn.report.meshing import (
     load_sharing_section,
     stiffness_section,
 )
+from geardyn.report.readings import readings_section, study
 from geardyn.report.render import write_report
 from geardyn.report.settings import RESOLUTIONS
 
 
-def _sections(quick: bool) -> list[tuple[str, Callable[[], Section | list[Section]]]]:
+def _sections(quick: bool, store: Path, step: Callable[[str], None]) -> list[tuple[str, Callable[[], Section | list[Section]]]]:
+    """(name, build) of every section; the readings study keeps its finished readings in
+    ``store`` and reports them through ``step(name)``."""
     pair = table1_pair()
     res = RESOLUTIONS[quick]
+
+    def readings() -> Section:
+        def progress(done: int, total: int) -> None:
+            step(f"readings study ({done} of {total} readings)")
+
+        return readings_section(study(quick, store=store, progress=progress), quick)
+
     return [
         ("geometry and zones", lambda: geometry_section(pair)),
         ("mesh stiffness", lambda: stiffness_section(pair, res.samples)),
@@ -40,6 +53,7 @@ def _sections(quick: bool) -> list[tuple[str, Callable[[], Section | list[Sectio
         ("transient (sections 4.4, 4.7)", lambda: transient_section(pair, res.transient)),
         ("boundary impacts (Table 6)", lambda: boundary_section(pair, quick)),
         ("bifurcation diagrams (Tables 7-10)", lambda: bifurcation_sections(pair, quick)),
+        ("readings study", readings),
     ]
 
 
@@ -47,7 +61,9 @@ def reproduce(out_dir: str | Path = "reproduce", quick: bool = False,
               progress: Callable[[str, int, int], None] | None = None) -> dict:
     """Recompute the paper's tables and figures and write ``report.html`` and
     ``results.json`` into ``out_dir``. ``progress(name, done, total)`` is called as each
-    section starts. Returns the paths (``report_html``, ``results_json``) and the counts of
+    section starts (and as each reading of the readings study finishes). The readings
+    study keeps its finished readings in ``results.json.chunks`` until the report is
+    written, so that an interrupted run resumes there. Returns the paths (``report_html``, ``results_json``) and the counts of
     :func:`geardyn.report.comparison.counts` over the whole report: ``numbers``, ``compared``
     (rows with a paper value), ``within_tolerance``, ``outside_tolerance``, ``missing``,
     ``not_judged``, ``judged``; ``claims_confirmed`` / ``claims`` (the paper's statements, also
@@ -56,12 +72,19 @@ def reproduce(out_dir: str | Path = "reproduce", quick: bool = False,
 
     out_dir = Path(out_dir)
     started = time.perf_counter()
-    todo = _sections(quick)
+    store = chunk_folder(out_dir / "results.json")
+    at = [0]
+
+    def step(name: str) -> None:
+        if progress:
+            progress(name, at[0], len(todo))
+
+    todo = _sections(quick, store, step)
     sections: list[Section] = []
     caught: list[str] = []
     for i, (name, build) in enumerate(todo):
-        if progress:
-            progress(name, i, len(todo))
+        at[0] = i
+        step(name)
         with warnings.catch_warnings(record=True) as record:
             warnings.simplefilter("always", GeardynWarning)
             built = build()
@@ -72,9 +95,11 @@ def reproduce(out_dir: str | Path = "reproduce", quick: bool = False,
     meta = {"geardyn version": __version__, "python": platform.python_version(),
             "mode": "quick" if quick else "full", "gear pair": "paper Table 1",
             "model options": ("mesh stiffness with adjacent-tooth coupling; paper load sharing; Xu friction; "
-                              "energy method n = 10/9, Lankarani-Nikravesh damping, K = k(t); coupled switching reading"),
+                              "energy method n = 10/9, Lankarani-Nikravesh damping; the default reading "
+                              f"({Reading().record()})"),
             "warnings": "; ".join(sorted(set(caught))) or "none",
             "elapsed_s": round(time.perf_counter() - started, 2),
             "pair": pair_record(table1_pair())}
     paths = write_report(out_dir, sections, meta)
+    remove_record_folder(store)
     return {"report_html": str(paths["html"]), "results_json": str(paths["json"]), **summary(sections)}

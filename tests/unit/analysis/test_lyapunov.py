@@ -48,7 +48,13 @@ from geardyn.dynamics.steady_state import detect_period
 from geardyn.parameters.dimensionless import DimensionlessParameters
 from geardyn.physics.errors import InvalidParameter
 
+from geardyn.dynamics.readings import ARGUED
+from geardyn.parameters.paper import table1_pair
+
 pytestmark = pytest.mark.filterwarnings("ignore::geardyn.physics.errors.GeardynWarning")
+
+#: The force law and shared damping (``readings.ARGUED``) that these tests were written on.
+ARGUED_IMPACT = ARGUED.models(table1_pair())["impact"]
 
 LINEAR = ImpactFreeModel(MeshExcitation(stiffness="square", stiffness_ratio=1.0, friction=False))
 X0_LINEAR = (6.0, 0.0)                          # the static deflection D + F of the linear regime
@@ -89,12 +95,12 @@ def test_periodic_case1_has_negative_exponent():
     tle, status = top_lyapunov(model, CASE1, periods=200, transient=300)
     assert status == 0
     assert -0.05 < tle < -0.01                            # measured -0.02528
-    tle_impact, status = top_lyapunov(ImpactModel(), CASE1, periods=200, transient=300)
+    tle_impact, status = top_lyapunov(ARGUED_IMPACT, CASE1, periods=200, transient=300)
     assert status == 0
     assert -0.2 < tle_impact < -0.005                     # measured -0.01978
 
 
-@pytest.mark.parametrize("model", [ImpactFreeModel(), ImpactModel()], ids=["impact-free", "impact"])
+@pytest.mark.parametrize("model", [ImpactFreeModel(), ARGUED_IMPACT], ids=["impact-free", "impact"])
 def test_chaotic_case3_has_positive_exponent(model):
     tle, status = top_lyapunov(model, CASE3, periods=200, transient=300)
     assert status == 0
@@ -103,7 +109,7 @@ def test_chaotic_case3_has_positive_exponent(model):
     assert detect_period(tr.sampled_poincare) is None     # no period up to 64 found
 
 
-@pytest.mark.parametrize("model, tol", [(ImpactFreeModel(), 1e-7), (ImpactModel(), 5e-7)],
+@pytest.mark.parametrize("model, tol", [(ImpactFreeModel(), 1e-7), (ARGUED_IMPACT, 5e-7)],
                          ids=["impact-free", "impact"])
 def test_exponent_does_not_depend_on_separation(model, tol):
     a, _ = top_lyapunov(model, CASE1, periods=200, transient=300, separation=1e-7)

@@ -53,6 +53,7 @@ Measured values (RKF45 rtol 1e-10 / atol 1e-12 defaults):
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -72,7 +73,13 @@ from geardyn.dynamics.steady_state import detect_period
 from geardyn.parameters.dimensionless import DimensionlessParameters
 from geardyn.physics.errors import InvalidParameter
 
+from geardyn.dynamics.readings import ARGUED
+from geardyn.parameters.paper import table1_pair
+
 pytestmark = pytest.mark.filterwarnings("ignore::geardyn.physics.errors.GeardynWarning")
+
+#: The force law and shared damping (``readings.ARGUED``) that these tests were written on.
+ARGUED_IMPACT = ARGUED.models(table1_pair())["impact"]
 
 LINEAR = ImpactFreeModel(MeshExcitation(stiffness="square", stiffness_ratio=1.0, friction=False))
 X0_LINEAR = (6.0, 0.0)
@@ -115,7 +122,7 @@ def _fd_map(model, params, z, h=1e-6) -> np.ndarray:
 # --- the state is the simulation's, bit for bit ------------------------------------------------
 
 def test_state_is_bit_identical_to_simulate_and_to_the_benettin_reference():
-    model = ImpactModel()
+    model = ARGUED_IMPACT
     run = variational_run(model, CASE3, periods=20, transient=30, restart=False)
     tr = simulate(model, CASE3, periods=20, transient=30, integration=POINCARE_ONLY)
     assert run.status == 0
@@ -170,7 +177,7 @@ def test_damped_linear_oscillator_both_exponents(xi, periods, tol):
 
 @pytest.mark.parametrize("load, xi", [(0.05, 0.3), (0.3, 0.1)], ids=["chaotic", "period-2"])
 def test_sum_rule_with_rebounds_and_entries(load, xi):
-    model = ImpactModel(MeshExcitation(friction=False), switching=False, damping_in_backlash=True)
+    model = dataclasses.replace(ARGUED_IMPACT, excitation=MeshExcitation(friction=False), switching=False)
     e = 0.555
     params = DimensionlessParameters(load=load, omega=1.2, damping=xi, error=0.12, backlash=1.0, restitution=e)
     periods, transient = 200, 300
@@ -202,7 +209,8 @@ def test_stick_makes_the_second_exponent_minus_infinity():
     (lambda2 = -inf); the surviving exponent is the contact oscillator's,
     x'' + xi x' + x = F + D: -xi / 2 (sources.md, "Validation values"), up to the
     finite-time bias of 200 periods (measured -0.14750 against -0.15; Benettin -0.15019)."""
-    model = ImpactModel(MeshExcitation(stiffness="square", stiffness_ratio=1.0, friction=False), switching=False)
+    model = dataclasses.replace(ARGUED_IMPACT, excitation=MeshExcitation(stiffness="square", stiffness_ratio=1.0,
+                                                                   friction=False), switching=False)
     params = DimensionlessParameters(load=0.005, omega=1.2, damping=0.3, error=0.0, backlash=1.0, restitution=0.555)
     integration, x0 = Integration(chatter_velocity=1e-2), (0.98, 0.0)
     tr = simulate(model, params, periods=1, transient=0, x0=x0, integration=integration)
@@ -219,7 +227,7 @@ def test_stick_makes_the_second_exponent_minus_infinity():
 
 # --- Benettin beside saltation -----------------------------------------------------------------
 
-@pytest.mark.parametrize("model", [ImpactFreeModel(), ImpactModel()], ids=["impact-free", "impact"])
+@pytest.mark.parametrize("model", [ImpactFreeModel(), ARGUED_IMPACT], ids=["impact-free", "impact"])
 def test_benettin_and_saltation_agree_on_chaotic_case3(model):
     c = compare_lyapunov(model, CASE3, periods=200, transient=300)
     assert c.status == 0
@@ -229,7 +237,7 @@ def test_benettin_and_saltation_agree_on_chaotic_case3(model):
     assert c.benettin == top_lyapunov(model, CASE3, periods=200, transient=300)[0]
 
 
-@pytest.mark.parametrize("model", [ImpactFreeModel(), ImpactModel()], ids=["impact-free", "impact"])
+@pytest.mark.parametrize("model", [ImpactFreeModel(), ARGUED_IMPACT], ids=["impact-free", "impact"])
 def test_benettin_and_saltation_both_negative_on_periodic_case1(model):
     c = compare_lyapunov(model, CASE1, periods=200, transient=300)
     assert c.status == 0
@@ -241,7 +249,7 @@ def test_benettin_and_saltation_both_negative_on_periodic_case1(model):
 
 @pytest.mark.parametrize("model, tol, event", [
     (ImpactFreeModel(MeshExcitation(stiffness="square", friction=False)), 1e-8, "kinks"),
-    (ImpactModel(), 1e-7, "rebounds"),
+    (ARGUED_IMPACT, 1e-7, "rebounds"),
 ], ids=["impact-free-kinks", "impact"])
 def test_tangent_map_matches_finite_differences(model, tol, event):
     tr = simulate(model, CASE1, periods=8, transient=600, integration=POINCARE_ONLY)

@@ -24,6 +24,7 @@ References:
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 import math
 
@@ -45,7 +46,13 @@ from geardyn.dynamics.simulate import TOLERANCES, Integration, simulate
 from geardyn.parameters.dimensionless import RANGES, DimensionlessParameters
 from geardyn.physics.errors import InvalidParameter
 
+from geardyn.dynamics.readings import ARGUED
+from geardyn.parameters.paper import table1_pair
+
 pytestmark = pytest.mark.filterwarnings("ignore::geardyn.physics.errors.GeardynWarning")
+
+#: The force law and shared damping (``readings.ARGUED``) that these tests were written on.
+ARGUED_IMPACT = ARGUED.models(table1_pair())["impact"]
 
 SURFACE_KIND = ImpactKind.SURFACE_BOUNDARY
 BACK_KIND = ImpactKind.BACK_BOUNDARY
@@ -120,7 +127,7 @@ def test_fixed_step_rk4_has_order_four_in_one_contact_region(stiffness):
     assert np.all((order >= 3.8) & (order <= 4.2)), order
 
 
-@pytest.mark.parametrize("model", [IMPACT_FREE_SQUARE, ImpactModel(), ImpactModel(boundary_law=BoundaryLaw.PAPER)],
+@pytest.mark.parametrize("model", [IMPACT_FREE_SQUARE, ARGUED_IMPACT, ImpactModel(boundary_law=BoundaryLaw.PAPER)],
                          ids=["impact-free", "impact", "impact-paper-rule"])
 @pytest.mark.parametrize("params", [CASE1, CASE2, CASE3, CASE4], ids=["case1", "case2", "case3", "case4"])
 def test_samples_lie_in_the_region_of_their_contact_mode(model, params):
@@ -172,7 +179,7 @@ def test_grazing_excursion_shorter_than_a_step_is_detected(integration, tol):
 # --------------------------------------------------------------------------- impacts
 def _call_boundary_impact(params, t, v, boundary, chatter_velocity=1e-9, model=None):
     """K._boundary_impact at time t with the model's contact stiffness and F_d there."""
-    model = model or ImpactModel()
+    model = model or ARGUED_IMPACT
     pressing = params.load + params.error * params.omega**2 * math.cos(params.omega * t)
     k_c = contact_stiffness(model, (t % params.period) / params.period)
     return K._boundary_impact(float(v), float(boundary), k_c, pressing, model.kernel_arguments(params).numbers,
@@ -183,7 +190,7 @@ def test_boundary_impact_map_is_exact():
     """_boundary_impact: rebound -e v, entry e v (== to the last bit), F_max =
     |v| sqrt(k_c 3 / (3 + 2 chi)) with k_c = kbar (h_e L_e + h_l L_l)."""
     p = DimensionlessParameters(load=0.5, omega=1.2, damping=0.05, error=0.12, restitution=0.555)
-    model = ImpactModel()
+    model = ARGUED_IMPACT
     e = p.restitution
     excitation = p.load + p.error * p.omega**2          # at t = 0
     # fast approach at +D: F_max > F_d -> rebound, stays disengaged
@@ -375,7 +382,7 @@ def test_chattering_ends_with_default_chatter_velocity():
 def test_step_budget_returns_max_steps(integration):
     """A too small step budget ends the run with Status.MAX_STEPS (no exception, no hang);
     the unreached Poincare points stay NaN."""
-    tr = simulate(ImpactModel(), CASE1, periods=20, transient=10, integration=integration)
+    tr = simulate(ARGUED_IMPACT, CASE1, periods=20, transient=10, integration=integration)
     assert tr.status is Status.MAX_STEPS
     assert tr.counts["steps"] + tr.counts["rejected"] == integration.max_steps
     assert np.isnan(tr.poincare[-1]).all()
@@ -394,14 +401,14 @@ def test_impact_model_without_impacts_equals_impact_free_model_in_contact(stiffn
     p = DimensionlessParameters(load=5.0, omega=1.2, damping=0.5, error=0.12)
     kw = {"periods": 20, "transient": 20, "x0": (6.0, 0.0), "integration": Integration(rtol=1e-10, samples_per_period=256)}
     free = simulate(ImpactFreeModel(ex), p, **kw)
-    impact = simulate(ImpactModel(ex, switching=False), p, **kw)
+    impact = simulate(dataclasses.replace(ARGUED_IMPACT, excitation=ex, switching=False), p, **kw)
     for tr in (free, impact):
         assert tr.status is Status.OK
         assert np.all(tr.contact == Contact.SURFACE) and np.all(tr.poincare_contact == Contact.SURFACE)
     assert impact.counts["impacts"] == 0
     np.testing.assert_allclose(impact.poincare, free.poincare, rtol=0, atol=1e-9)
     np.testing.assert_allclose(impact.x, free.x, rtol=0, atol=1e-9)
-    pulsed = simulate(ImpactModel(ex, switching=True), p, **kw)
+    pulsed = simulate(dataclasses.replace(ARGUED_IMPACT, excitation=ex), p, **kw)
     assert np.abs(pulsed.poincare - free.poincare).max() > 1e-4
 
 
@@ -455,14 +462,19 @@ CORNERS = list(itertools.product(*[(RANGES[n].low, RANGES[n].high) for n in ("lo
                                                                             "backlash", "restitution")]))
 
 
-@pytest.mark.parametrize("model", [ImpactModel(), ImpactFreeModel()], ids=["impact", "impact-free"])
+@pytest.mark.parametrize("model", [ARGUED_IMPACT, ImpactModel(), ImpactFreeModel()],
+                         ids=["impact (force law)", "impact (rebound law)", "impact-free"])
 def test_every_corner_of_the_parameter_box_integrates(model):
     """All 64 corners of load x omega x damping x error x backlash x restitution, three
     transient and three sampled periods, a budget of 500,000 steps: finite samples and
     forces, never diverged (omega 1e-6 did so at step 0). Only a corner without any
     dissipation (xi = 0, e = 1) may exhaust the budget: at F = 100, D = 1e-3, omega 0.05
     the teeth rattle elastically in the backlash (measured 2e7 impacts in 2e7 steps, 70 s,
-    with the default budget); every other corner ends OK (at most 180,000 steps)."""
+    with the default budget); every other corner ends OK (at most 180,000 steps). Under the
+    rebound law (the default) every corner with e = 1 at omega 0.05 and xi = 10 may too:
+    lossless rebounds under damping shrink only as v_(n+1) = v_n (1 - 2 xi v_n / F) (no
+    geometric accumulation for the chatter detection to end), so the teeth rattle against
+    the boundary until the budget ends (measured: 5 such corners, 5e5 impacts each)."""
     names = ("load", "omega", "damping", "error", "backlash", "restitution")
     for values in CORNERS:
         p = DimensionlessParameters(**dict(zip(names, values)))
@@ -474,6 +486,7 @@ def test_every_corner_of_the_parameter_box_integrates(model):
             assert info.value.field == "restitution" and "mesh periods" in str(info.value)
             continue
         tr = simulate(model, p, periods=3, transient=3, integration=Integration(max_steps=500_000))
-        lossless = p.damping == 0 and p.restitution == 1
+        lossless = p.restitution == 1 and (p.damping == 0 or model.boundary_law is BoundaryLaw.REBOUND
+                                           if isinstance(model, ImpactModel) else p.damping == 0)
         assert tr.status is Status.OK or (lossless and tr.status is Status.MAX_STEPS), (values, tr.status)
         assert np.all(np.isfinite(tr.x)) and np.all(np.isfinite(tr.v)) and np.all(np.isfinite(tr.force)), values

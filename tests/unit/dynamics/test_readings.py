@@ -19,6 +19,7 @@ References:
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -94,12 +95,14 @@ def test_damping_rule_in_permanent_contact_against_solve_ivp(rule, double_weight
 def test_uniform_and_shared_damping_differ_only_through_friction():
     """Without friction sum_c L_c = 1, so the shared and uniform rules are one model (measured
     2e-13 apart over 120 periods of Case 2); with friction the shared weight sum_c h_c L_c
-    moves the Poincare points by 0.08 (measured)."""
+    moves the Poincare points by 0.08 (measured). The force law, so that the teeth mesh."""
     p = CASE2
     run = {"periods": 20, "transient": 100, "integration": Integration(rtol=1e-11, atol=1e-13)}
-    plain = [simulate(ImpactModel(SQUARE, damping_rule=r), p, **run).poincare for r in ("shared", "uniform")]
+    force = BoundaryLaw.FORCE
+    plain = [simulate(ImpactModel(SQUARE, damping_rule=r, boundary_law=force), p, **run).poincare
+             for r in ("shared", "uniform")]
     np.testing.assert_allclose(plain[0], plain[1], rtol=0, atol=1e-7)
-    rough = [simulate(ImpactModel(damping_rule=r), p, **run).poincare for r in ("shared", "uniform")]
+    rough = [simulate(ImpactModel(damping_rule=r, boundary_law=force), p, **run).poincare for r in ("shared", "uniform")]
     assert np.abs(rough[0] - rough[1]).max() > 1e-3
 
 
@@ -235,3 +238,69 @@ def test_model_time_pulses_slide_on_the_boundary():
     # at a held sample the pulses exceed the pressing force F + eps omega^2 cos(omega tau) > 0
     pressing = p.load + p.error * p.omega**2 * np.cos(p.omega * tr.time[held])
     assert np.all(pressing > 0) and np.all(tr.force[held].sum(axis=1) > pressing)
+
+
+# --- Reading: one value of every reading (geardyn.dynamics.readings) --------------------
+
+def test_the_default_reading_builds_the_default_models():
+    from geardyn.dynamics.models import ImpactFreeModel
+    from geardyn.dynamics.readings import Reading
+    from geardyn.parameters.calibration import calibrate
+
+    pair = SQUARE.pair
+    models = Reading().models(pair)
+    assert models == {"impact": ImpactModel(MeshExcitation(pair=pair)), "impact-free": ImpactFreeModel(MeshExcitation(pair=pair))}
+    assert Reading().restitution(pair) == calibrate(pair).restitution
+    assert Reading().label == "default" and Reading().changes() == {}
+
+
+@pytest.mark.parametrize("changes, field, value", [
+    ({"impact_stiffness": "pair"}, "impact_stiffness", "pair"),
+    ({"boundary_law": "force"}, "boundary_law", BoundaryLaw.FORCE),
+    ({"boundary_restitution": 0.9}, "boundary_restitution", 0.9),
+    ({"damping_rule": "shared"}, "damping_rule", DampingRule.SHARED),
+    ({"pulses": "model"}, "pulse_time", PulseTime.MODEL),
+    ({"pulses": "off"}, "switching", False),
+])
+def test_each_reading_reaches_its_part_of_the_impact_model_and_nothing_else(changes, field, value):
+    """Each choice changes one field of the impact model (and K also the calibration);
+    the impact-free model is the same for every choice of the impact model alone."""
+    from geardyn.dynamics.readings import Reading
+
+    pair = SQUARE.pair
+    default, changed = Reading().models(pair), Reading(**changes).models(pair)
+    assert getattr(changed["impact"], field) == value
+    assert changed["impact"] == dataclasses.replace(default["impact"], **{field: getattr(changed["impact"], field)})
+    assert changed["impact-free"] == default["impact-free"]
+    assert Reading(**changes).label == ", ".join(f"{k.replace('_', ' ')} {v}" for k, v in changes.items())
+
+
+def test_excitation_start_and_peak_readings():
+    """friction and stiffness shape the excitation of both models; the start state picks the
+    initial state; the peak reading (Table 5's) leaves both models as they are; K = pair
+    calibrates the restitution anew (e = 0.955 for Table 1)."""
+    from geardyn.dynamics.readings import Reading
+
+    pair = SQUARE.pair
+    models = Reading(friction=False, stiffness="square").models(pair)
+    assert models["impact"].excitation == models["impact-free"].excitation == MeshExcitation(
+        pair=pair, stiffness=StiffnessModel.SQUARE, friction=False)
+    assert Reading(peak="pulse").models(pair) == Reading().models(pair)
+    p = DimensionlessParameters(load=0.3, omega=1.2, damping=0.1, error=0.1)
+    model = Reading().models(pair)["impact"]
+    assert Reading(start="contact").start_state(model, p) == start_point(model, p, StartState.CONTACT)
+    assert Reading().start_state(model, p) == (0.0, 0.0)
+    assert Reading(impact_stiffness="pair").restitution(pair) == pytest.approx(0.955, abs=5e-4)
+    assert Reading().parameters(pair, load=0.1, omega=1.0, damping=0.1, error=0.2).backlash == 1.0
+
+
+@pytest.mark.parametrize("changes, field", [({"impact_stiffness": "palmgren"}, "impact_stiffness"),
+                                            ({"pulses": "sometimes"}, "pulses"), ({"friction": 1}, "friction"),
+                                            ({"boundary_restitution": 1.5}, "boundary_restitution"),
+                                            ({"peak": "highest"}, "peak"), ({"start": "moving"}, "start")])
+def test_a_reading_refuses_what_it_cannot_be(changes, field):
+    from geardyn.dynamics.readings import Reading
+
+    with pytest.raises(InvalidParameter) as info:
+        Reading(**changes)
+    assert info.value.field == field

@@ -14,6 +14,7 @@ References:
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -27,14 +28,20 @@ from geardyn.dynamics.simulate import Integration, simulate
 from geardyn.parameters.dimensionless import DimensionlessParameters
 from geardyn.physics.meshing import MeshGeometry
 
+from geardyn.dynamics.readings import ARGUED
+from geardyn.parameters.paper import table1_pair
+
 pytestmark = pytest.mark.filterwarnings("ignore::geardyn.physics.errors.GeardynWarning")
+
+#: The force law and shared damping (``readings.ARGUED``) that these tests were written on.
+ARGUED_IMPACT = ARGUED.models(table1_pair())["impact"]
 
 CASE2 = DimensionlessParameters(load=0.08, omega=1.2, damping=0.5, error=0.12, backlash=1.0, restitution=0.555)
 SECTION_45 = DimensionlessParameters(load=0.1, omega=1.2, damping=0.15, error=0.2, backlash=1.0, restitution=0.555)
 
 
 def test_every_sample_has_the_tooth_pairs_of_its_phase():
-    model = ImpactModel()
+    model = ARGUED_IMPACT
     p = SECTION_45
     tr = simulate(model, p, periods=60, transient=100)
     assert tr.status is Status.OK
@@ -70,7 +77,8 @@ def test_boundary_impacts_are_located_to_round_off():
     (rtol 1e-13) so that the integration error of the flight stays below what is checked:
     what is left is the location of the crossing (Hermite interpolant, then Newton steps
     to round-off)."""
-    model = ImpactModel(MeshExcitation(stiffness=StiffnessModel.SQUARE, friction=False), switching=False)
+    model = dataclasses.replace(ARGUED_IMPACT, excitation=MeshExcitation(stiffness=StiffnessModel.SQUARE, friction=False),
+                                switching=False)
     p = CASE2
     tr = simulate(model, p, periods=40, transient=0, integration=Integration(rtol=1e-13, atol=1e-15))
     assert tr.status is Status.OK
@@ -102,7 +110,8 @@ def test_newton_polishing_reaches_the_closed_form_crossing(offset):
     guess 3e-3 off to round-off, where one step would leave an error of about
     a offset^2 / (2 v^2) ~ 1e-6 (issue 10: the polisher cut to one step)."""
     p = CASE2
-    model = ImpactModel(MeshExcitation(stiffness=StiffnessModel.SQUARE, friction=False), switching=False)
+    model = dataclasses.replace(ARGUED_IMPACT, excitation=MeshExcitation(stiffness=StiffnessModel.SQUARE, friction=False),
+                                switching=False)
     args = model.kernel_arguments(p)
     x, v = _flight(0.0, 0.0, 0.5, p)
     root = brentq(lambda t: x(t) - p.backlash, 0.0, 2.5, xtol=1e-15, rtol=1e-15)

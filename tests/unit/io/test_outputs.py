@@ -128,7 +128,7 @@ def test_a_folder_of_chunks_that_is_not_ours_is_refused_and_kept(tmp_path):
     target = Target(tmp_path / "s.nc", "sweep")
     target.chunks.mkdir()
     (target.chunks / "notes.txt").write_text("mine", encoding="utf-8")
-    _refused(target, "not a geardyn sweep store")
+    _refused(target, "not a geardyn store of finished work")
     remove_chunk_folder(target.path)
     assert (target.chunks / "notes.txt").is_file()
 

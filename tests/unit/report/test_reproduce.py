@@ -15,7 +15,8 @@ from geardyn.report import reproduce as rp
 from geardyn.report.comparison import Check, Row, Section
 
 BUILDERS = ("geometry_section", "stiffness_section", "load_sharing_section", "friction_section", "table2_section",
-            "switching_section", "cases_section", "transient_section", "boundary_section", "bifurcation_sections")
+            "switching_section", "cases_section", "transient_section", "boundary_section", "bifurcation_sections",
+            "readings_section")
 
 
 @pytest.fixture
@@ -36,20 +37,29 @@ def calls(monkeypatch):
 @pytest.mark.parametrize("quick, sizes", [
     (True, {"stiffness_section": (400,), "load_sharing_section": (400,), "friction_section": (401,),
             "cases_section": (200, 60), "transient_section": (400,), "boundary_section": (True,),
-            "bifurcation_sections": (True,)}),
+            "bifurcation_sections": (True,), "readings_section": (True,)}),
     (False, {"stiffness_section": (2000,), "load_sharing_section": (2000,), "friction_section": (2001,),
              "cases_section": (600, 200), "transient_section": (1000,), "boundary_section": (False,),
-             "bifurcation_sections": (False,)}),
+             "bifurcation_sections": (False,), "readings_section": (False,)}),
 ])
-def test_every_section_is_asked_for_its_mode_sizes(calls, quick, sizes):
-    todo = rp._sections(quick)
+def test_every_section_is_asked_for_its_mode_sizes(calls, monkeypatch, tmp_path, quick, sizes):
+    studied, steps = [], []
+
+    def study(quick, store, progress):
+        studied.append((quick, store))
+        progress(1, 2)
+        return ["records"]
+
+    monkeypatch.setattr(rp, "study", study)
+    todo = rp._sections(quick, tmp_path / "store", steps.append)
     assert [name for name, _ in todo] == [         # the progress bar's labels
         "geometry and zones", "mesh stiffness", "load sharing", "friction", "impact methods (Table 2)",
         "switching impacts (Tables 3-5)", "Cases 1-4 (section 4.3)", "transient (sections 4.4, 4.7)",
-        "boundary impacts (Table 6)", "bifurcation diagrams (Tables 7-10)"]
+        "boundary impacts (Table 6)", "bifurcation diagrams (Tables 7-10)", "readings study"]
     for _, build in todo:
         build()
     assert calls == {**{name: () for name in BUILDERS}, **sizes}
+    assert studied == [(quick, tmp_path / "store")] and steps == ["readings study (1 of 2 readings)"]
 
 
 def test_summary_progress_and_warnings(monkeypatch, tmp_path):
@@ -64,7 +74,7 @@ def test_summary_progress_and_warnings(monkeypatch, tmp_path):
         return [Section("b", "B", "", [Row("t", "out", 5.0, "1", 1.0, 0.5)], [Check("yes", True, "")]),
                 Section("c", "C", "", [])]
 
-    monkeypatch.setattr(rp, "_sections", lambda quick: [("first", warns), ("second", several)])
+    monkeypatch.setattr(rp, "_sections", lambda quick, store, step: [("first", warns), ("second", several)])
     progress = []
     summary = rp.reproduce(tmp_path / "out", quick=True, progress=lambda *a: progress.append(a))
     assert progress == [("first", 0, 2), ("second", 1, 2), ("done", 2, 2)]
@@ -94,7 +104,7 @@ def test_summary_counts_the_papers_claims_apart_from_our_checks(monkeypatch, tmp
         return [Section("b", "B", "", [Row("t", "missing too", nan, "1", 3.0)],
                         [Check("Paper, fails", False, "e"), Check("Own, holds", True, "e", claim=False)])]
 
-    monkeypatch.setattr(rp, "_sections", lambda quick: [("first", first), ("second", second)])
+    monkeypatch.setattr(rp, "_sections", lambda quick, store, step: [("first", first), ("second", second)])
     summary = rp.reproduce(tmp_path / "out", quick=True)
     counts = {"numbers": 6, "compared": 5, "within_tolerance": 1, "outside_tolerance": 1, "missing": 2,
               "not_judged": 1, "judged": 2, "claims_confirmed": 1, "claims": 2,

@@ -20,6 +20,7 @@ from geardyn.analysis.sweep import (
     SweepResult,
     transitions,
 )
+from geardyn.dynamics.readings import Reading
 from geardyn.report import bifurcation as bif
 from geardyn.report.alignment import WINDOW, align, read
 from geardyn.report.comparison import Section
@@ -194,7 +195,16 @@ def test_the_four_tables_and_the_statements_at_the_mode_sizes(monkeypatch, pair,
                         lambda pair, key, *args: (calls.append((key, args)) or Section(key, key, ""), {key: key}))
     monkeypatch.setattr(bif, "statement_checks",
                         lambda pair, runs, *args: calls.append(("statements", args, runs)) or Section("s", "s", ""))
-    sections = bif.bifurcation_sections(pair, quick)
+    reading = Reading(boundary_law="rebound")
+    sections = bif.bifurcation_sections(pair, quick, reading)
     assert [s.key for s in sections] == ["table7", "table8", "table9", "table10", "s"]
-    assert calls[:4] == [(key, sizes) for key in ("table7", "table8", "table9", "table10")]
-    assert calls[4][1] == sizes and set(calls[4][2]) == {"table7", "table8", "table9", "table10"}
+    assert calls[:4] == [(key, (*sizes, reading)) for key in ("table7", "table8", "table9", "table10")]
+    assert calls[4][1] == (*sizes, reading) and set(calls[4][2]) == {"table7", "table8", "table9", "table10"}
+
+
+def test_a_brief_section_has_the_same_rows_without_checks_or_figure(pair):
+    """brief (the readings study): the strict rows alone, the same as the full section's."""
+    full, _ = bif.bifurcation_section(pair, "table10", 5, 10, 6, None)
+    brief, _ = bif.bifurcation_section(pair, "table10", 5, 10, 6, None, brief=True)
+    assert [r.record() for r in brief.rows] == [r.record() for r in full.rows]
+    assert not brief.checks and not brief.figures and full.checks and full.figures

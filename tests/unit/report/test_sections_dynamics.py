@@ -27,7 +27,8 @@ from geardyn.dynamics.steady_state import (
 )
 from geardyn.parameters.calibration import calibrate
 from geardyn.parameters.dimensionless import DimensionlessParameters
-from geardyn.report.dynamics import cases_section, transient_section
+from geardyn.dynamics.readings import Reading
+from geardyn.report.dynamics import COUNT_TOLERANCE, cases_section, transient_section
 
 pytestmark = pytest.mark.filterwarnings("ignore::geardyn.physics.errors.GeardynWarning")
 
@@ -46,32 +47,52 @@ def test_cases_rows_are_the_runs_of_the_paper_parameters(pair):
     s = cases_section(pair, transient, periods)
     assert_presentable(s)
     e = calibrate(pair).restitution
-    assert len(s.rows) == 4 * 2 * 3 and len(s.checks) == 4 * 3 and len(s.figures) == 4
+    assert len(s.rows) == 4 * 2 * 4 and len(s.checks) == 4 * 2 * 2 and len(s.figures) == 4
     i = 1                                                     # Case 2: F 0.08, xi 0.5, eps 0.12
     rows = {r.quantity: r for r in s.rows if r.table == "Case 2"}
     for label, model in (("with impacts", ImpactModel()), ("impact-free", ImpactFreeModel())):
-        tr = simulate(model, _case(i, e), periods=periods, transient=transient)
+        tr = simulate(model, _case(i, e), periods=periods, transient=transient, lyapunov=True)
         period = detect_period(tr.poincare[transient:])
         assert rows[f"{label}: detected period (paper: period-2 with disengagement)"].ours == float(period or 0)
+        assert rows[f"{label}: top Lyapunov exponent (tangent of the run)"].ours == tr.exponents[0]
         both = compare_lyapunov(model, _case(i, e), periods=periods, transient=transient)
         assert rows[f"{label}: top Lyapunov exponent, two trajectories"].ours == pytest.approx(both.benettin, rel=1e-12)
         assert rows[f"{label}: top Lyapunov exponent, saltation matrices"].ours == pytest.approx(both.saltation,
                                                                                                    rel=1e-12)
-    # "both systems show" the paper's motion: the same period, or for chaos no period
+    # each system shows the paper's motion: the same period, or for chaos a positive top exponent
     for i, (name, paper) in enumerate(zip(PUB["cases"]["names"], PUB["cases"]["motion"])):
-        found = [summarize(m, simulate(m, _case(i, e), periods=periods, transient=transient)).motion
-                 for m in (ImpactModel(), ImpactFreeModel())]
-        want = paper.split(" ")[0]
-        agree = all(f.split(" ")[0] == want or (want == "chaos" and f.startswith("non-periodic")) for f in found)
-        assert checks_of(s)[f"{name}: both systems show {paper}"] == agree, (name, found)
-    # the agreement of our two Lyapunov methods is our own check, the motion of each case the paper's claim
+        for model, system in ((ImpactModel(), "impact"), (ImpactFreeModel(), "impact-free")):
+            tr = simulate(model, _case(i, e), periods=periods, transient=transient, lyapunov=True)
+            found = summarize(model, tr, tr.exponents[0]).motion
+            want = paper.split(" ")[0]
+            agree = found.split(" ")[0] == want or (want == "chaos" and found.startswith("chaotic"))
+            assert checks_of(s)[f"{name}: the {system} system shows {paper}"] == agree, (name, found)
+    # the agreement of our two Lyapunov methods is our own check, the motion of each system the paper's claim
     assert {c.statement: c.claim for c in s.checks} == {
         **{f"{name}, {label}: the two Lyapunov methods agree within 0.01": False
            for name in PUB["cases"]["names"] for label in ("with impacts", "impact-free")},
-        **{f"{name}: both systems show {paper}": True
-           for name, paper in zip(PUB["cases"]["names"], PUB["cases"]["motion"])}}
+        **{f"{name}: the {system} system shows {paper}": True
+           for name, paper in zip(PUB["cases"]["names"], PUB["cases"]["motion"]) for system in ("impact", "impact-free")}}
     assert "F = 0.08, omega = 1.2, xi = 0.5, eps = 0.12, D = 1" in s.figures[1].caption
     assert f"e = {e:.4f}" in s.text and "20 transient + 10 sampled" in s.text
+    brief = cases_section(pair, transient, periods, brief=True)
+    assert not brief.figures and all(c.claim for c in brief.checks) and len(brief.checks) == 8
+    assert [c.confirmed for c in brief.checks] == [c.confirmed for c in s.checks if c.claim]
+
+
+def test_cases_follow_the_reading(pair):
+    """A reading's K changes the calibrated restitution the cases run with, its start state the
+    initial state: the section's runs are those of that reading's models."""
+    reading = Reading(impact_stiffness="pair", start="contact")
+    s = cases_section(pair, 10, 5, reading, brief=True)
+    e = reading.restitution(pair)
+    assert e == pytest.approx(calibrate(pair, stiffness="pair").restitution) and abs(e - calibrate(pair).restitution) > 0.3
+    model = reading.models(pair)["impact"]
+    params = _case(0, e)
+    tr = simulate(model, params, periods=5, transient=10, x0=reading.start_state(model, params), lyapunov=True)
+    case1 = {r.quantity: r for r in s.rows if r.table == "Case 1"}
+    assert case1["with impacts: top Lyapunov exponent (tangent of the run)"].ours == tr.exponents[0]
+    assert f"e = {e:.4f}" in s.text and "from contact" in s.text
 
 
 def test_transient_rows_are_the_steady_state_of_case_1(pair):
@@ -86,8 +107,10 @@ def test_transient_rows_are_the_steady_state_of_case_1(pair):
     rows = by_quantity(s)
     r = rows["meshing cycles to the steady state (Case 1, impact system)"]
     assert (r.ours, r.paper) == (float(steady or 0), t["steady_state_cycles"])
-    assert rows["pinion rotations to the steady state"].ours == pytest.approx((steady or 0) / Z1)
-    assert rows["pinion rotations to the steady state"].paper == t["pinion_rotations"]
+    rotations = rows["pinion rotations to the steady state (the cycles above over the pinion's teeth)"]
+    assert (rotations.ours, rotations.paper, rotations.tolerance) == (pytest.approx((steady or 0) / Z1),
+                                                                      t["pinion_rotations"], None)
+    assert r.tolerance == COUNT_TOLERANCE
     r = rows["consecutive tooth surface boundary impacts in the transient"]
     assert (r.ours, r.paper) == (float(boundary_impacts(tr).longest_run["surface"]), t["consecutive_surface_impacts"])
     low = simulate(ImpactModel(), dataclasses.replace(_case(0, e), damping=0.02), periods=periods, transient=0)
@@ -101,3 +124,5 @@ def test_transient_rows_are_the_steady_state_of_case_1(pair):
     counts = [r.ours for r in runs]
     assert list(checks_of(s).values())[1] == bool(np.all(np.diff(counts) <= 0) and counts[0] > counts[-1])
     assert [c.claim for c in s.checks] == [True, True]                 # both stated by the paper (4.4, 4.7)
+    assert all(r.tolerance == COUNT_TOLERANCE for r in runs)
+    assert not transient_section(pair, 20, brief=True).figures

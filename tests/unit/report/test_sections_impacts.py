@@ -15,6 +15,10 @@ from report_section_helpers import (
     checks_of,
 )
 
+from geardyn.dynamics.readings import Reading
+from geardyn.parameters.paper import PAPER_POWER_W
+from geardyn.physics.operating import OperatingPoint
+from geardyn.physics.switching import switching_impacts
 from geardyn.report.impacts import switching_section, table2_section
 
 pytestmark = pytest.mark.filterwarnings("ignore::geardyn.physics.errors.GeardynWarning")
@@ -135,3 +139,28 @@ def test_switching_stages_make_the_cycle_and_forces_scale_as_one_over_speed(swit
     assert checks["When the speed grows by h at constant power the switching forces fall to 1/h (within 2%)"]
     assert len(switching.checks) == 5 and len(switching.figures) == 1
     assert all(c.claim for c in switching.checks)                       # 3.4, 3.5 and conclusion 2 state them
+
+
+def test_the_impact_sections_follow_the_reading(pair):
+    """Reading 17 (K = the entering pair's own stiffness at mesh-in): the calibration refits e to
+    Table 2's 54.39 N at 1 m/s (e = 0.955 for Table 1), and the energy-method durations, which the
+    calibration does not touch, come within 3 % of the paper's (against +3.3 to +6.5 % with the
+    single-zone mean); the peak reading only changes Table 5, by the base it adds."""
+    reading = Reading(impact_stiffness="pair", peak="unshared")
+    t2 = table2_section(pair, reading, brief=True)
+    assert not t2.figures
+    rows = {r.quantity: r for r in t2.rows if r.table == "Table 2"}
+    assert rows["energy method peak force at 1 m/s"].ours == pytest.approx(54.39, rel=1e-9)
+    assert reading.restitution(pair) == pytest.approx(0.955, abs=5e-4)
+    durations = [r for q, r in rows.items() if q.startswith("energy method duration")]
+    assert len(durations) == 4 and all(abs(r.deviation) < 0.03 for r in durations)
+    default = {r.quantity: r for r in table2_section(pair, brief=True).rows if r.table == "Table 2"}
+    assert max(abs(default[q].deviation) for q in rows if q.startswith("energy method duration")) > 0.05
+    s = switching_section(pair, reading, brief=True)
+    cycle = switching_impacts(pair, OperatingPoint(1000.0, PAPER_POWER_W), reading.restitution(pair),
+                              stiffness="pair", reading="unshared")
+    t5 = {r.quantity: r.ours for r in s.rows if r.table == "Table 5"}
+    for name, imp in cycle.impacts.items():
+        base = imp.force_before if imp.instant in ("Mi", "C") else imp.force_after
+        assert t5[f"{name.replace('_', ' ')} peak force at 1000 r/min"] == pytest.approx(base + imp.impact.peak_force)
+    assert not s.figures

@@ -10,8 +10,11 @@ Measures, in one process and after warming numba up (compile / cache load exclud
     1e-7 (chosen and printed by the script);
 (b) the reference: geardyn.dynamics.reference.reference_poincare (solve_ivp DOP853,
     rtol 1e-11, events at the kinks) for the same 400 periods;
-(c) the impact model ImpactModel() (TVMS, friction, switching pulses) on Case 1, same
-    periods and tolerance;
+(c) the impact model (TVMS, friction, switching pulses) on Case 1, same periods and
+    tolerance, with the force law and the shared damping (``readings.ARGUED``: the model
+    issue 11's targets were set on; the default rebound law of issue 12 makes Case 1 a
+    different motion, with about twice the impacts, so its time per step is printed as
+    (f) beside it, not checked);
 (d) the impact-free model with the TVMS stiffness, same periods and tolerance;
 
 (e) the machine yardstick, ``bench/yardstick.c`` (compiled here with the system's C
@@ -49,9 +52,11 @@ from geardyn.dynamics.models import (
     MeshExcitation,
     StiffnessModel,
 )
+from geardyn.dynamics.readings import ARGUED
 from geardyn.dynamics.reference import reference_poincare
 from geardyn.dynamics.simulate import Integration, simulate
 from geardyn.parameters.dimensionless import DimensionlessParameters
+from geardyn.parameters.paper import table1_pair
 from geardyn.physics.errors import GeardynWarning
 
 CASE1 = DimensionlessParameters(load=0.5, omega=1.2, damping=0.05, error=0.12, backlash=1.0)
@@ -137,7 +142,8 @@ def main(argv=None) -> int:
 
     square = ImpactFreeModel(MeshExcitation(stiffness=StiffnessModel.SQUARE, friction=False))
     tvms = ImpactFreeModel(MeshExcitation(stiffness=StiffnessModel.TVMS))
-    impact = ImpactModel()
+    impact = ARGUED.models(table1_pair())["impact"]
+    default = ImpactModel()
     total = TRANSIENT + SAMPLED
 
     print(f"geardyn dynamics benchmark: paper Case 1 (F {CASE1.load}, omega {CASE1.omega}, xi {CASE1.damping}, "
@@ -146,7 +152,7 @@ def main(argv=None) -> int:
 
     # warm-up: compile (or load from the numba disk cache) and build the phase tables
     t0 = time.perf_counter()
-    for model in (square, tvms, impact):
+    for model in (square, tvms, impact, default):
         simulate(model, CASE1, periods=2, transient=1)
     print(f"warm-up (numba compile / cache load, phase tables; excluded): {time.perf_counter() - t0:.2f} s")
 
@@ -176,7 +182,8 @@ def main(argv=None) -> int:
     cpu0, wall0 = time.process_time(), time.perf_counter()
     for key, label, model in (("a", "(a) kernel, impact-free, square wave", square),
                               ("c", "(c) kernel, impact model (TVMS, friction, pulses)", impact),
-                              ("d", "(d) kernel, impact-free, TVMS", tvms)):
+                              ("d", "(d) kernel, impact-free, TVMS", tvms),
+                              ("f", "(f) kernel, impact model, default reading", default)):
         med, times, tr = timed(lambda m=model: run(m, chosen), repeats)
         assert tr.status is Status.OK, (label, tr.status)
         rows[key] = (label, med, times, tr)
@@ -186,7 +193,7 @@ def main(argv=None) -> int:
     dev_all, dev_sampled = deviation(tr_a, ref)
 
     print(f"\n{'run':52} {'median ms':>10} {'min ms':>8} {'max ms':>8} {'steps':>8} {'rejected':>8} {'evals':>9} {'ns/step':>8}")
-    for key in ("a", "c", "d"):
+    for key in ("a", "c", "d", "f"):
         label, med, times, tr = rows[key]
         c = tr.counts
         print(f"{label:52} {med * 1e3:10.2f} {min(times) * 1e3:8.2f} {max(times) * 1e3:8.2f} {c['steps']:8d} "

@@ -2,8 +2,9 @@
 
     python bench/bench_sweep.py [--num 1000] [--repeats 1] [--chunk-size 4]
 
-Times, in one run, the meshing-frequency bifurcation sweep of the impact model
-ImpactModel() (paper 4.5, Table 7: omega in [0.5, 2.5] with ``num`` values, F 0.1,
+Times, in one run, the meshing-frequency bifurcation sweep of the impact model with the
+force law and the shared damping (``readings.ARGUED``, the model issue 11's targets were
+set on; the default rebound law of issue 12 has more impacts per period) (paper 4.5, Table 7: omega in [0.5, 2.5] with ``num`` values, F 0.1,
 xi 0.15, eps 0.2, D 1, e the Table 2 calibration; 300 transient + 100 sampled periods
 per value, top Lyapunov exponent on) through ``geardyn.analysis.sweep.sweep`` with
 
@@ -50,7 +51,7 @@ from pathlib import Path
 import numpy as np
 
 from geardyn.analysis.sweep import sweep
-from geardyn.dynamics.models import ImpactModel
+from geardyn.dynamics.readings import ARGUED
 from geardyn.parameters.calibration import calibrate
 from geardyn.parameters.dimensionless import DimensionlessParameters
 from geardyn.parameters.paper import table1_pair
@@ -63,6 +64,7 @@ TARGET_SPEEDUP, TARGET_DASK, TARGET_1000_S, GOAL_1000_S = 1.8, 0.15, 60.0, 10.0
 #: issue 11: the 1000-value diagram took BEFORE_11_S with 2 workers before it; target and goal
 BEFORE_11_S, TARGET_11_S, GOAL_11_S = 14.2, 6.0, 3.0
 BASELINE_VALUES, BASELINE_REPEATS = 100, 3
+MODEL = ARGUED.models(table1_pair())["impact"]
 _SERIAL = """
 import sys, time, warnings
 import numpy as np
@@ -72,9 +74,13 @@ from geardyn.dynamics.models import ImpactModel
 from geardyn.parameters.dimensionless import DimensionlessParameters
 base = DimensionlessParameters(load=0.1, omega=1.2, damping=0.15, error=0.2, backlash=1.0, restitution=float(sys.argv[1]))
 values = np.linspace({lo}, {hi}, {num})[:{count}]
-sweep(ImpactModel(), base, "omega", values[:2], transient=3, samples=3, lyapunov=True)
+try:
+    model = ImpactModel(boundary_law="force", damping_rule="shared")     # readings.ARGUED
+except TypeError:                                                      # a checkout before the readings were options
+    model = ImpactModel()
+sweep(model, base, "omega", values[:2], transient=3, samples=3, lyapunov=True)
 t0 = time.perf_counter()
-sweep(ImpactModel(), base, "omega", values, transient={transient}, samples={samples}, lyapunov=True)
+sweep(model, base, "omega", values, transient={transient}, samples={samples}, lyapunov=True)
 print((time.perf_counter() - t0) / values.size)
 """
 
@@ -120,7 +126,7 @@ def warm_up() -> int:
     """Compile or load the kernels and build the model's tables in this process (a tiny
     sweep with the Lyapunov exponent); returns the process id."""
     warnings.simplefilter("ignore", GeardynWarning)
-    sweep(ImpactModel(), base_parameters(), "omega", [0.8, 1.6], transient=3, samples=3, lyapunov=True)
+    sweep(MODEL, base_parameters(), "omega", [0.8, 1.6], transient=3, samples=3, lyapunov=True)
     return os.getpid()
 
 
@@ -130,7 +136,7 @@ def _pid_after(seconds: float) -> int:
 
 
 def run(values, executor, chunk_size: int):
-    (result,) = sweep(ImpactModel(), base_parameters(), "omega", values, transient=TRANSIENT, samples=SAMPLES,
+    (result,) = sweep(MODEL, base_parameters(), "omega", values, transient=TRANSIENT, samples=SAMPLES,
                       lyapunov=True, executor=executor, chunk_size=chunk_size)
     return result
 
@@ -184,7 +190,7 @@ def main(argv=None) -> int:
     warnings.simplefilter("ignore", GeardynWarning)
     values = np.linspace(*OMEGA, args.num)
     b = base_parameters()
-    print(f"geardyn sweep benchmark: ImpactModel(), omega in [{OMEGA[0]}, {OMEGA[1]}] with {args.num} values, "
+    print(f"geardyn sweep benchmark: the impact model (force law, shared damping), omega in [{OMEGA[0]}, {OMEGA[1]}] with {args.num} values, "
           f"F {b.load}, xi {b.damping}, eps {b.error}, D {b.backlash}, e {b.restitution:.4f}; "
           f"{TRANSIENT} transient + {SAMPLES} sampled periods per value, lyapunov=True")
     print(f"repeats {args.repeats}, chunk size {args.chunk_size}; {os.cpu_count()} CPUs; python {sys.version.split()[0]}, "

@@ -144,17 +144,23 @@ def _run(tasks, model, base, x0, common, pool, progress, store=None):
         if progress:
             progress(len(tasks[i][0]))
 
+    run_tasks(pool, _chunk, {i: (model, base, tasks[i][0], x0, *common, tasks[i][1]) for i in todo}, finish)
+    return rows
+
+
+def run_tasks(pool: Executor | None, function, arguments: dict, finish) -> None:
+    """``function(*args)`` for every ``key -> args`` of ``arguments``, in this process when
+    ``pool`` is None, else on ``pool``; ``finish(key, result)`` as each one ends (the
+    sweeps' chunks, the readings study's readings)."""
     if pool is None:
-        for i in todo:
-            points, chain = tasks[i]
-            finish(i, _chunk(model, base, points, x0, *common, chain))
-        return rows
-    futures = {pool.submit(_chunk, model, base, tasks[i][0], x0, *common, tasks[i][1]): i for i in todo}
+        for key, args in arguments.items():
+            finish(key, function(*args))
+        return
     from concurrent.futures import as_completed
 
+    futures = {pool.submit(function, *args): key for key, args in arguments.items()}
     for future in as_completed(futures):
         finish(futures[future], future.result())
-    return rows
 
 
 def _validate(model: Model, base, vary_values: dict[str, np.ndarray], transient: int, samples: int, x0,

@@ -32,7 +32,7 @@ from pathlib import Path
 
 import numpy as np
 
-from geardyn.analysis.sweep import open_executor
+from geardyn.analysis.sweep import open_executor, run_tasks
 from geardyn.dynamics.readings import Reading
 from geardyn.io.datasets import readings_dataset, write_dataset
 from geardyn.io.outputs import Target
@@ -138,12 +138,14 @@ def study(quick: bool = False, readings: list[Reading] | None = None, executor=2
     ``motions`` (of Cases 1-4, impact and impact-free model in turn), ``error`` (None, or
     why the model refused the reading: then every dynamic score is 0 of 0) and
     ``elapsed_s`` (of its dynamic task)."""
+    from geardyn import __version__
+
     readings = declared_grid(quick) if readings is None else readings
     pair = table1_pair()
     tasks = dynamic_tasks(readings)
     folder = None if store is None else RecordFolder(
         store, {"study": "readings", "quick": quick, "resolution": dataclasses.asdict(RESOLUTIONS[quick]),
-                "version": _version()})
+                "version": __version__})
     done: dict[Reading, dict] = {}
     for task in tasks:
         record = None if folder is None else folder.get(key_of(task.record()))
@@ -159,18 +161,9 @@ def study(quick: bool = False, readings: list[Reading] | None = None, executor=2
         if progress:
             progress(len(done), len(tasks))
 
-    todo = [t for t in tasks if t not in done]
     pool, own = open_executor(executor)
     try:
-        if pool is None:
-            for task in todo:
-                finish(task, dynamic_scores(task, quick))
-        else:
-            from concurrent.futures import as_completed
-
-            futures = {pool.submit(dynamic_scores, task, quick): task for task in todo}
-            for future in as_completed(futures):
-                finish(futures[future], future.result())
+        run_tasks(pool, dynamic_scores, {t: (t, quick) for t in tasks if t not in done}, finish)
     finally:
         if own and pool is not None:
             pool.shutdown(cancel_futures=True)
@@ -179,12 +172,6 @@ def study(quick: bool = False, readings: list[Reading] | None = None, executor=2
         return [{"reading": r.record(), "label": r.label, "changes": r.changes(),
                  "scores": {g: list(v) for g, v in {**impact_scores(pair, r), **done[_dynamic(r)]["scores"]}.items()},
                  **{k: done[_dynamic(r)][k] for k in ("motions", "error", "elapsed_s")}} for r in readings]
-
-
-def _version() -> str:
-    from geardyn import __version__
-
-    return __version__
 
 
 def protocol_key(record: dict) -> tuple:

@@ -4,9 +4,10 @@
 
 Times, in one run, the meshing-frequency bifurcation sweep of the impact model with the
 force law and the shared damping (``readings.ARGUED``, the model issue 11's targets were
-set on; the default rebound law of issue 12 has more impacts per period) (paper 4.5, Table 7: omega in [0.5, 2.5] with ``num`` values, F 0.1,
-xi 0.15, eps 0.2, D 1, e the Table 2 calibration; 300 transient + 100 sampled periods
-per value, top Lyapunov exponent on) through ``geardyn.analysis.sweep.sweep`` with
+set on; the default rebound law of issue 12 has more impacts per period), paper 4.5,
+Table 7 (omega in [0.5, 2.5] with ``num`` values, F 0.1, xi 0.15, eps 0.2, D 1, e the
+Table 2 calibration; 300 transient + 100 sampled periods per value, top Lyapunov
+exponent on) through ``geardyn.analysis.sweep.sweep`` with
 
 (1) executor 1 (this process),
 (2) executor = a 2-process ``ProcessPoolExecutor``,
@@ -190,7 +191,8 @@ def main(argv=None) -> int:
     warnings.simplefilter("ignore", GeardynWarning)
     values = np.linspace(*OMEGA, args.num)
     b = base_parameters()
-    print(f"geardyn sweep benchmark: the impact model (force law, shared damping), omega in [{OMEGA[0]}, {OMEGA[1]}] with {args.num} values, "
+    print(f"geardyn sweep benchmark: the impact model (force law, shared damping), omega in [{OMEGA[0]}, {OMEGA[1]}] "
+          f"with {args.num} values, "
           f"F {b.load}, xi {b.damping}, eps {b.error}, D {b.backlash}, e {b.restitution:.4f}; "
           f"{TRANSIENT} transient + {SAMPLES} sampled periods per value, lyapunov=True")
     print(f"repeats {args.repeats}, chunk size {args.chunk_size}; {os.cpu_count()} CPUs; python {sys.version.split()[0]}, "

@@ -88,7 +88,7 @@ def bifurcation_section(pair: GearPair, key: str, num: int, transient: int, samp
             "distance), each match of a kind that fits the row's description and, for a change of period, with the "
             f"periods it names, at most {WINDOW:g} of the span away. A matched transition is located by bisection "
             f"between its two grid values to {REFINE:g} before its deviation is computed; a row without a match is "
-            f"missing. Matches: {listing or 'none'}.")
+            f"missing. Reading: {reading.label}. Matches: {listing or 'none'}.")
     title = f"Effects of {vary} (section {number}, Table {key[5:]})"
     if brief:
         return Section(key, title, text, rows), runs

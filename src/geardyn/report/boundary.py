@@ -187,7 +187,7 @@ def boundary_section(pair: GearPair, quick: bool, reading: Reading = Reading()) 
             f"error swept over [{ERROR_RANGE[0]:g}, {ERROR_RANGE[1]:g}] ({n_error} values) at F 0.1, omega 1.2, "
             "xi 0.1, 'small' the lowest quarter of the range against the highest; row 4: Pearson r over every "
             f"impact of the load sweep and of an omega sweep over [{OMEGA_RANGE[0]:g}, {OMEGA_RANGE[1]:g}] "
-            f"({n_omega} values, F 0.1, xi 0.15, eps 0.2). The paper gives no numbers for Table 6.")
+            f"({n_omega} values, F 0.1, xi 0.15, eps 0.2). The paper gives no numbers for Table 6. Reading: {reading.label}.")
     figure = Figure("Collision force |v_in| and maximum impact force F_max of every sampled boundary impact versus "
                     "load (omega 1.2, xi 0.1, eps 0.3; top) and transmission error (F 0.1, omega 1.2, xi 0.1; bottom), "
                     "tooth surface (left) and tooth back (right)", _figure(load, error, thresholds))

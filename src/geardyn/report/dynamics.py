@@ -74,7 +74,7 @@ def cases_section(pair: GearPair, transient: int, periods: int, reading: Reading
             f"mesh periods from {reading.start.label}. A detected period of 0 means none up to {MAX_PERIOD}; the motion "
             "is chaos only where the top Lyapunov exponent (from the tangent carried in the same run, with saltation "
             "matrices) is positive; the two-trajectory (Benettin) and variational (Mueller 1995) exponents are shown "
-            "side by side.")
+            f"side by side. Reading: {reading.label} (docs/model.md 7.3, 9).")
     return Section("cases", "Typical operating conditions, Cases 1-4 (section 4.3)", text, rows, checks, figures)
 
 
@@ -121,8 +121,9 @@ def transient_section(pair: GearPair, periods: int, reading: Reading = Reading()
             "which every Poincare point stays within 1e-4 of the final attractor; consecutive impacts are the "
             "longest run of boundary impacts before the teeth enter meshing. 4.7: F = 0.08, eps = 0.2, omega = 1.2. "
             f"Counts within {100 * COUNT_TOLERANCE:g} % of the paper's are judged within tolerance; the pinion rotations "
-            "are the cycles again, shown and not judged a second time.")
-    figures = [] if brief else [Figure("Case 1, impact system: Poincare points over the meshing cycles from rest",
+            f"are the cycles again, shown and not judged a second time. Reading: {reading.label}.")
+    figures = [] if brief else [Figure(f"Case 1, impact system: Poincare points over the meshing cycles from "
+                                       f"{reading.start.label}",
                                        png_bytes(poincare_history_figure(tr, steady)))]
     return Section("transient", "Transient and consecutive boundary impacts (sections 4.4 and 4.7)", text, rows, checks,
                    figures)

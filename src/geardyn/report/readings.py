@@ -128,6 +128,15 @@ def dynamic_scores(reading: Reading, quick: bool) -> dict:
             "elapsed_s": time.perf_counter() - started}
 
 
+def open_store(path: str | Path, quick: bool) -> RecordFolder:
+    """The record folder of a study at ``path`` (made, or reopened to resume): refused at once
+    when it holds another study's records (the other mode, another version of geardyn)."""
+    from geardyn import __version__
+
+    return RecordFolder(path, {"study": "readings", "quick": quick, "resolution": dataclasses.asdict(RESOLUTIONS[quick]),
+                               "version": __version__})
+
+
 def study(quick: bool = False, readings: list[Reading] | None = None, executor=2, store: str | Path | None = None,
           progress: Callable[[int, int], None] | None = None) -> list[dict]:
     """Score every reading (default: the declared grid of ``quick``) on the Table 1 pair.
@@ -138,14 +147,10 @@ def study(quick: bool = False, readings: list[Reading] | None = None, executor=2
     ``motions`` (of Cases 1-4, impact and impact-free model in turn), ``error`` (None, or
     why the model refused the reading: then every dynamic score is 0 of 0) and
     ``elapsed_s`` (of its dynamic task)."""
-    from geardyn import __version__
-
     readings = declared_grid(quick) if readings is None else readings
     pair = table1_pair()
     tasks = dynamic_tasks(readings)
-    folder = None if store is None else RecordFolder(
-        store, {"study": "readings", "quick": quick, "resolution": dataclasses.asdict(RESOLUTIONS[quick]),
-                "version": __version__})
+    folder = None if store is None else open_store(store, quick)
     done: dict[Reading, dict] = {}
     for task in tasks:
         record = None if folder is None else folder.get(key_of(task.record()))

@@ -25,7 +25,7 @@ from geardyn.report.meshing import (
     load_sharing_section,
     stiffness_section,
 )
-from geardyn.report.readings import readings_section, study
+from geardyn.report.readings import open_store, readings_section, study
 from geardyn.report.render import write_report
 from geardyn.report.settings import RESOLUTIONS
 
@@ -73,6 +73,8 @@ def reproduce(out_dir: str | Path = "reproduce", quick: bool = False,
     out_dir = Path(out_dir)
     started = time.perf_counter()
     store = chunk_folder(out_dir / "results.json")
+    if store.exists():
+        open_store(store, quick)         # another mode's records stop the run now, not after the other sections
     at = [0]
 
     def step(name: str) -> None:

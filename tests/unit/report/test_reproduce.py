@@ -114,3 +114,20 @@ def test_summary_counts_the_papers_claims_apart_from_our_checks(monkeypatch, tmp
     assert results["summary"] == counts
     assert [(s["key"], s["compared"], s["missing"], s["claims"], s["internal_checks"])
             for s in results["summary_by_section"]] == [("a", 4, 1, 1, 2), ("b", 1, 1, 1, 1)]
+
+
+def test_the_readings_of_another_mode_stop_the_run_before_any_section(monkeypatch, tmp_path):
+    """An interrupted full run leaves its readings in results.json.chunks; a quick run into the
+    same folder is refused at once (never mixed, never removed), before any section is built."""
+    from geardyn.io.records import is_record_folder
+    from geardyn.physics.errors import InvalidParameter
+    from geardyn.report.readings import open_store
+
+    open_store(tmp_path / "out" / "results.json.chunks", quick=False)
+    built = []
+    monkeypatch.setattr(rp, "_sections", lambda quick, store, step: [("a", lambda: built.append(1) or Section("a", "A", ""))])
+    with pytest.raises(InvalidParameter, match="different study"):
+        rp.reproduce(tmp_path / "out", quick=True)
+    assert built == [] and is_record_folder(tmp_path / "out" / "results.json.chunks")
+    rp.reproduce(tmp_path / "out", quick=False)                     # the same mode resumes, then removes them
+    assert built == [1] and not (tmp_path / "out" / "results.json.chunks").exists()

@@ -144,8 +144,8 @@ def _user_errors(func):
             except OSError as exc:
                 _fail(f"cannot write {exc.filename or 'the output'}: {exc.strerror or exc}")
             except KeyboardInterrupt:
-                _say("interrupted: nothing half-written is left under an output's name; a sweep or readings study "
-                     "with --out, and reproduce, resume when the same command is run again", "error:", "bold red")
+                _say("interrupted: nothing half-written is left under an output's name; the same command run again "
+                     "resumes a sweep or readings study with --out, and reproduce", "error:", "bold red")
                 raise typer.Exit(130) from None
             finally:
                 _claims.reset(token)

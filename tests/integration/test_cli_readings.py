@@ -36,7 +36,7 @@ def runner(monkeypatch):
 def test_readings_writes_its_scores_and_figure_and_chooses_by_the_protocol(runner, tmp_path):
     out, plot = tmp_path / "study.nc", tmp_path / "study.png"
     data = ok_json(runner, "readings", "--quick", "--workers", "1", "--out", out, "--plot", plot)
-    assert len(runner.calls) == 5 and all(quick for _, quick in runner.calls)
+    assert len(runner.calls) == 6 and all(quick for _, quick in runner.calls)
     assert data["chosen"]["label"] == "damping rule shared" and data["goal_met"] == []
     assert data["protocol"] == {"selection": list(rd.SELECTION), "predictions": list(rd.PREDICTIONS)}
     assert [r["label"] for r in data["readings"]] == [r.label for r in rd.declared_grid(quick=True)]

@@ -660,8 +660,9 @@ def integrate(model, table, pulses, events, state, run, out, work):
     from contact, grazing) to events. ``restart``: every sampled period restarts at tau = 0
     with a fresh step (as ``advance`` period by period). ``tangent``: over the sampled
     periods also the tangent matrix (variational equations, saltation matrices at the
-    state events, QR at every period end: growth (periods - transient, 2) receives ln R11,
-    ln |R22|; sums the integral of trace J and the sum of ln |r|). ``work`` = (active
+    state events, QR at every period end: growth (periods - transient, 6) receives ln R11,
+    ln |R22| and the tangent before the QR, p11, p21, p12, p22; sums the integral of trace
+    J and the sum of ln |r|). ``work`` = (active
     (pulses,) bool, kx (6,), kv (6,)). Returns (status, samples, sampled periods completed).
     """
     periods, transient, samples_per_period, _, _, max_steps, chatter_velocity, fixed_steps, restart, tangent = run
@@ -797,6 +798,7 @@ def integrate(model, table, pulses, events, state, run, out, work):
             if not (r11 > 0.0 and r11 < math.inf):
                 status = DIVERGED
                 break
+            growth[done, 2], growth[done, 3], growth[done, 4], growth[done, 5] = p11, p21, p12, p22
             growth[done, 0], growth[done, 1], p11, p21, p12, p22 = _qr(p11, p21, p12, p22, r11, singular)
             singular = False
             done += 1

@@ -24,8 +24,9 @@ class KernelRun:
     ``force`` (n, 2)); the state and mode at every period start (``poincare`` (periods + 1,
     2), ``poincare_mode``); the impact ``log`` rows (tau, kind, v_in, force, outcome) that
     fitted; ``counts`` (the kernel's C_* counters), ``events`` (E_*, sampled periods);
-    with the tangent, ``growth`` (sampled periods, 2: ln R11, ln |R22|) and ``sums``
-    (S_TRACE, S_LOG_RESET)."""
+    with the tangent, ``growth`` (sampled periods, 2: ln R11, ln |R22|), ``tangents``
+    (sampled periods, 4: the tangent matrix P at each period end before its QR, p11, p21,
+    p12, p22; see :func:`monodromy`) and ``sums`` (S_TRACE, S_LOG_RESET)."""
 
     status: int
     time: np.ndarray
@@ -38,6 +39,7 @@ class KernelRun:
     counts: np.ndarray
     events: np.ndarray
     growth: np.ndarray
+    tangents: np.ndarray
     sums: np.ndarray
 
 
@@ -48,6 +50,22 @@ def exponents(growth: np.ndarray, period: float) -> tuple[float, float]:
         return math.nan, math.nan
     s = growth.sum(axis=0) / (growth.shape[0] * period)
     return float(s[0]), float(s[1])
+
+
+def monodromy(tangents: np.ndarray) -> np.ndarray:
+    """The Jacobian (2, 2) of the map over a run's sampled periods (saltation matrices at
+    every impact included) from its ``tangents``: period k started from the Q of the QR of
+    period k - 1 (the identity for the first), P_k = M_k Q_(k-1), so that M_k = P_k Q_(k-1)^T
+    and the product is M_n ... M_1. Q is formed as the kernel forms it (Gram-Schmidt on the
+    first column, the second turned by the sign of det P)."""
+    m, q = np.eye(2), np.eye(2)
+    for p11, p21, p12, p22 in tangents:
+        p = np.array([[p11, p12], [p21, p22]])
+        m = p @ q.T @ m
+        r11, det = math.hypot(p11, p21), p11 * p22 - p12 * p21
+        sgn = 1.0 if det >= 0.0 else -1.0
+        q = np.array([[p11 / r11, -sgn * p21 / r11], [p21 / r11, sgn * p11 / r11]])
+    return m
 
 
 def initial_mode(x: float, backlash: float) -> int:
@@ -69,7 +87,7 @@ def run_kernel(args: KernelArguments, x0: tuple[float, float], periods: int, tra
     out = (np.empty(n), np.empty((n, 2)), np.empty(n, dtype=np.int64), np.empty((n, 2)),
            np.full((total + 1, 2), np.nan), np.zeros(total + 1, dtype=np.int64), np.empty((log_capacity, 5)),
            np.zeros(K.N_COUNTS, dtype=np.int64), np.zeros(K.N_EVENTS, dtype=np.int64),
-           np.empty((periods if tangent else 0, 2)), np.zeros(2))
+           np.empty((periods if tangent else 0, 6)), np.zeros(2))
     work = (np.zeros(args.pulses.shape[0], dtype=np.bool_), np.empty(6), np.empty(6))
     i = integration
     settings = (total, transient, samples_per_period, i.rtol, i.atol, i.max_steps, i.chatter_velocity, i.fixed_steps,
@@ -81,4 +99,5 @@ def run_kernel(args: KernelArguments, x0: tuple[float, float], periods: int, tra
     logged = min(int(counts[K.C_LOG]), log_capacity)
     return KernelRun(status=int(status), time=out_t[:samples], y=out_y[:samples], mode=out_mode[:samples],
                      force=out_force[:samples], poincare=poincare, poincare_mode=poincare_mode, log=log[:logged],
-                     counts=counts, events=events, growth=growth[:done], sums=sums)
+                     counts=counts, events=events, growth=growth[:done, :2], tangents=growth[:done, 2:],
+                     sums=sums)

@@ -33,7 +33,7 @@ from pathlib import Path
 import numpy as np
 
 from geardyn.analysis.sweep import open_executor, run_tasks
-from geardyn.dynamics.readings import Reading
+from geardyn.dynamics.readings import ARGUED, Reading
 from geardyn.io.datasets import readings_dataset, write_dataset
 from geardyn.io.outputs import Target
 from geardyn.io.records import RecordFolder, key_of, remove_record_folder
@@ -60,23 +60,28 @@ TRANSITION_TABLES = ("Table 7", "Table 8", "Table 9", "Table 10")
 
 #: The declared grid: the full factorial of the four readings that change the most (K with
 #: its calibration, the boundary law, the boundary restitution, the damping rule), then on
-#: the default reading with each K the one-at-a-time variations of the others.
+#: the readings argued for before the study (``readings.ARGUED``) with each K the
+#: one-at-a-time variations of the others. The grid does not depend on the default: the
+#: default is what the protocol chose on it.
 CORE = {"impact_stiffness": ("mesh", "pair"), "boundary_law": ("force", "paper", "rebound", "absorb"),
         "boundary_restitution": (None, 0.9, 0.95), "damping_rule": ("shared", "per-pair", "uniform")}
 VARIATIONS = ({"pulses": "model"}, {"pulses": "off"}, {"friction": False}, {"stiffness": "square"},
               {"start": "contact"}, {"peak": "pulse"}, {"peak": "unshared"})
-#: The quick grid (``reproduce --quick``): the default and one change of each kind.
+#: The quick grid (``reproduce --quick``), six readings of the declared grid: the default and
+#: one change of each of K, boundary restitution, damping rule and boundary law, and the
+#: unshared peak on the argued readings.
 QUICK = ({}, {"impact_stiffness": "pair"}, {"boundary_restitution": 0.95}, {"damping_rule": "shared"},
-         {"boundary_law": "force"}, {"peak": "unshared"})
+         {"boundary_law": "force"}, {"boundary_law": "force", "damping_rule": "shared", "peak": "unshared"})
 
 
 def declared_grid(quick: bool = False) -> list[Reading]:
     """The readings of the study: ``QUICK``, or the factorial of ``CORE`` with the
-    ``VARIATIONS`` of each K."""
+    ``VARIATIONS`` of ``ARGUED`` with each K."""
     if quick:
         return [Reading(**changes) for changes in QUICK]
     core = [Reading(**dict(zip(CORE, values))) for values in itertools.product(*CORE.values())]
-    varied = [Reading(impact_stiffness=k, **changes) for k in CORE["impact_stiffness"] for changes in VARIATIONS]
+    varied = [dataclasses.replace(ARGUED, impact_stiffness=k, **changes) for k in CORE["impact_stiffness"]
+              for changes in VARIATIONS]
     return core + varied
 
 

@@ -18,17 +18,21 @@ pytestmark = pytest.mark.filterwarnings("ignore::geardyn.physics.errors.GeardynW
 
 def test_the_declared_grid():
     """The factorial of K x boundary law x boundary restitution x damping rule (2 x 4 x 3 x 3),
-    then 7 one-at-a-time variations on each K: 86 distinct readings, 82 dynamic runs (the
-    two peak readings of each K share the dynamics of its base)."""
+    then 7 one-at-a-time variations of the readings argued before the study (force law,
+    shared damping) with each K: 86 distinct readings, 82 dynamic runs (the two peak
+    readings of each K share the dynamics of its base). The grid does not move with the
+    default that the protocol chose on it."""
     grid = rd.declared_grid()
     assert len(grid) == 72 + 14 == len(set(grid))
     assert Reading() in grid[:72] and Reading(impact_stiffness="pair", boundary_law="absorb",
                                               boundary_restitution=0.95, damping_rule="uniform") in grid
-    assert Reading(friction=False) in grid and Reading(impact_stiffness="pair", pulses="off") in grid
+    argued = {"boundary_law": "force", "damping_rule": "shared"}
+    assert Reading(friction=False, **argued) in grid and Reading(impact_stiffness="pair", pulses="off", **argued) in grid
+    assert Reading(friction=False) not in grid
     assert len(rd.dynamic_tasks(grid)) == 82
     quick = rd.declared_grid(quick=True)
     assert quick[0] == Reading() and len(quick) == 6 and set(quick) <= set(grid)
-    assert len(rd.dynamic_tasks(quick)) == 5
+    assert len(rd.dynamic_tasks(quick)) == 6
 
 
 def _sections():

@@ -231,7 +231,10 @@ def readings_section(records: list[dict], quick: bool) -> Section:
     text = (f"{len(records)} readings ({'the quick grid' if quick else 'the declared grid'}, docs/model.md 9), each "
             "run through this report's own sections. The protocol chooses on Cases 1-4, then Table 9, then Table 2 "
             "(the fewest changes from the default breaking ties) and reads the other results as predictions. "
-            f"Chosen: {chosen['label']}. Its predictions: "
+            f"Chosen: {chosen['label']} ("
+            + ("the default, which the other sections of this report use" if not chosen["changes"] else
+               "not the default that the other sections of this report use: the protocol would change it")
+            + "). Its predictions: "
             + ", ".join(f"{g} {chosen['scores'][g][0]}/{chosen['scores'][g][1]}" for g in PREDICTIONS)
             + f". Issue 12's goal (all Cases 1-4 motions right for both models and at least {100 * GOAL_SHARE:.0f} % "
             f"of the Tables 7-10 transitions within 5 %) is met by {len(met)} reading(s)"

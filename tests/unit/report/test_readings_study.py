@@ -127,7 +127,8 @@ def test_the_section_states_the_choice_the_goal_and_every_reading(monkeypatch):
                {**_record("boundary law force", ["boundary_law"], **{"Cases 1-4": [6, 8]}),
                 "reading": Reading(boundary_law="force").record()}]
     s = rd.readings_section(records, quick=True)
-    assert "Chosen: boundary law force" in s.text and "met by 0 reading(s)" in s.text
+    assert "Chosen: boundary law force (not the default" in s.text and "met by 0 reading(s)" in s.text
+    assert "Chosen: default (the default" in rd.readings_section(records[:1], quick=True).text
     assert [row[0] for row in s.tables[0].rows] == ["boundary law force", "default"]
     assert s.tables[0].rows[0][1 + rd.GROUPS.index("Cases 1-4")] == "6/8"
     assert [c.claim for c in s.checks] == [False] and not s.checks[0].confirmed

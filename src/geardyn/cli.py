@@ -615,6 +615,55 @@ def simulate(model: Annotated[ModelChoice, typer.Option(help="impact (with tooth
 
 @app.command()
 @_user_errors
+def orbit(model: Annotated[ModelChoice, typer.Option(help="impact (with tooth meshing impacts) or impact-free")] = ModelChoice.IMPACT,
+          period: Annotated[int, typer.Option(help="the orbit's period k in mesh periods")] = 1,
+          load: LoadOpt = 0.5,
+          omega: OmegaOpt = 1.2,
+          damping: DampingOpt = 0.05,
+          error: ErrorOpt = 0.12,
+          backlash: BacklashOpt = 1.0,
+          restitution: RestitutionOpt = None,
+          stiffness: StiffnessOpt = None,
+          stiffness_ratio: StiffnessRatioOpt = None,
+          friction: FrictionOpt = None,
+          switching: SwitchingOpt = None,
+          pulse_time: PulseTimeOpt = None,
+          impact_stiffness: ImpactStiffnessOpt = None,
+          boundary_law: BoundaryLawOpt = None,
+          boundary_restitution: BoundaryRestitutionOpt = None,
+          damping_rule: DampingRuleOpt = None,
+          damping_in_backlash: DampingInBacklashOpt = None,
+          law: LawOpt = None,
+          start_state: StartStateOpt = None,
+          x0: Annotated[tuple[float, float] | None, typer.Option(
+              "--x0", help="the guess (x, v) of a point of the orbit (default: the state after --transient periods "
+                           "from --start-state)")] = None,
+          transient: TransientOpt = 300,
+          config: ConfigOpt = None,
+          as_json: JsonOpt = False) -> None:
+    """A periodic orbit by Newton shooting: its point, Floquet multipliers and stability."""
+    from geardyn.analysis.orbits import periodic_orbit
+    from geardyn.dynamics.codes import StartState
+    from geardyn.dynamics.models import start_point
+
+    options, origin = ModelOptions.of(locals()), initial_state(x0, start_state)
+    (m,) = build_models(model.value, options, _config(config).gear_pair()).values()
+    params = _dimensionless(load, omega, damping, error, backlash, restitution, law, impact_stiffness)
+    if isinstance(origin, StartState):
+        found = periodic_orbit(m, params, period, settle=transient, start=start_point(m, params, origin))
+    else:
+        found = periodic_orbit(m, params, period, x0=origin)
+    payload = found.record()
+    rows = [("converged", f"{found.converged} ({found.iterations} Newton steps, residual {found.residual:.2e})"),
+            ("point (x, v)", "{:.10f}, {:.10f}".format(*found.point)),
+            *((f"Floquet multiplier {i + 1}", f"{mu.real:.6f} {mu.imag:+.6f}i (|mu| = {abs(mu):.6f})")
+              for i, mu in enumerate(found.multipliers)),
+            ("stable", str(found.stable))]
+    _emit(payload, as_json, _table(f"period-{period} orbit, {m.name} model", None, rows))
+
+
+@app.command()
+@_user_errors
 def bifurcation(model: Annotated[ModelsChoice, typer.Option(help="impact, impact-free or both (the options of the impact model alone then shape its impact model)")] = ModelsChoice.BOTH,
                 vary: Annotated[VaryChoice, typer.Option(help="the swept parameter")] = VaryChoice.OMEGA,
                 start: Annotated[float, typer.Option(help="first value")] = 0.5,

@@ -82,14 +82,16 @@ def _multipliers(m: np.ndarray) -> np.ndarray:
 
 def periodic_orbit(model: Model, params: DimensionlessParameters, period: int = 1,
                    x0: tuple[float, float] | None = None, settle: int = 300, tol: float = 1e-10,
-                   max_iterations: int = 40, integration: Integration = SHOOTING) -> Orbit:
+                   max_iterations: int = 40, integration: Integration = SHOOTING,
+                   start: tuple[float, float] = (0.0, 0.0)) -> Orbit:
     """The ``period``-periodic orbit of ``model`` at ``params`` nearest ``x0`` (default: the
-    state after ``settle`` mesh periods from rest, i.e. a point of the attractor), by Newton
-    shooting until |P^k(x) - x| <= ``tol`` (1 + |x|)."""
+    state after ``settle`` mesh periods from ``start``, i.e. a point of the attractor), by
+    Newton shooting until |P^k(x) - x| <= ``tol`` (1 + |x|)."""
     period = check_count("period", period, 1, 10**4)
     max_iterations = check_count("max_iterations", max_iterations, 1, 10**3)
     if x0 is None:
-        tr = simulate(model, params, periods=1, transient=check_count("settle", settle, 0, 10**6), integration=integration)
+        tr = simulate(model, params, periods=1, transient=check_count("settle", settle, 0, 10**6),
+                      x0=check_state(start), integration=integration)
         x = tr.poincare[-1].astype(float)
     else:
         x = np.array(check_state(x0), dtype=float)

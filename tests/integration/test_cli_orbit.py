@@ -1,0 +1,36 @@
+"""``geardyn orbit`` (issue 13): the periodic orbit of the model by Newton shooting, on the
+command line. Reference: the period-1 orbit of Case 2 with the force law and shared damping
+(tests/unit/analysis/test_orbits.py: multipliers -0.711 and -0.032)."""
+
+from __future__ import annotations
+
+import pytest
+from typer.testing import CliRunner
+
+from tests.integration.test_cli import assert_user_error, ok_json, run
+
+pytestmark = pytest.mark.filterwarnings("ignore::geardyn.physics.errors.GeardynWarning")
+
+CASE2 = ("orbit", "--load", "0.08", "--damping", "0.5", "--boundary-law", "force", "--damping-rule", "shared",
+         "--restitution", "0.555")
+
+
+@pytest.fixture(scope="module")
+def runner():
+    return CliRunner()
+
+
+def test_orbit_gives_the_point_and_its_multipliers(runner):
+    data = ok_json(runner, *CASE2)
+    assert data["converged"] and data["stable"] and data["period"] == 1
+    assert [m[0] for m in data["multipliers"]] == pytest.approx([-0.7106, -0.0317], abs=1e-3)
+    assert all(m[1] == 0.0 for m in data["multipliers"])
+    again = ok_json(runner, *CASE2, "--x0", str(data["point"][0] + 0.01), str(data["point"][1]))
+    assert again["point"] == pytest.approx(data["point"], abs=1e-9) and again["iterations"] >= 1
+
+
+@pytest.mark.parametrize("args, mention", [(("--period", "0"), "period"),
+                                           (("--x0", "1", "0", "--start-state", "rest"), "not both"),
+                                           (("--model", "impact-free", "--boundary-law", "force"), "impact model only")])
+def test_bad_input_is_one_line(runner, args, mention):
+    assert_user_error(run(runner, "orbit", *args, "--json"), mention)

@@ -1,0 +1,90 @@
+"""Pseudo-arclength continuation of periodic orbits with located bifurcations
+(geardyn.analysis.continuation, issue 13).
+
+References:
+- The damped linear oscillator (tests/unit/analysis/test_orbits.py): along omega every point
+  of the branch is the analytic orbit D + F + Re(X e^(i w t)), X = eps w^2 / (1 - w^2 + i xi w),
+  always stable, no bifurcation.
+- Consistency with the sweeps: on Case 2 with the force law and shared damping, a sweep of
+  the damping (41 values over [0.1, 0.6], measured) goes from period-1 to period-2 between
+  xi = 0.2125 and 0.225; the continued period-1 branch locates the period-doubling inside
+  that bracket, with a multiplier at -1 there. Before it, the branch folds twice (an S: a
+  stable, an unstable and a stable part coexist between the folds, measured xi 0.4204 and
+  0.4458); at each fold a multiplier is +1 and the parameter turns back.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from geardyn.analysis.continuation import continuation
+from geardyn.analysis.orbits import periodic_orbit
+from geardyn.dynamics.models import ImpactModel, MeshExcitation, StiffnessModel
+from geardyn.dynamics.readings import ARGUED
+from geardyn.parameters.dimensionless import DimensionlessParameters
+from geardyn.parameters.paper import table1_pair
+from geardyn.physics.errors import InvalidParameter
+
+pytestmark = pytest.mark.filterwarnings("ignore::geardyn.physics.errors.GeardynWarning")
+
+
+def test_the_linear_oscillator_branch_is_the_analytic_orbit():
+    model = ImpactModel(MeshExcitation(stiffness=StiffnessModel.SQUARE, stiffness_ratio=1.0, friction=False),
+                        switching=False, damping_rule="uniform")
+    p = DimensionlessParameters(load=5.0, omega=0.8, damping=0.3, error=0.12)
+    branch = continuation(model, p, "omega", 0.8, 1.4, x0=(6.0, 0.0))
+    w = branch.values
+    assert w[0] == 0.8 and w[-1] >= 1.4 and np.all(np.diff(w) > 0)
+    forced = p.error * w**2 / (1 - w**2 + 1j * p.damping * w)
+    np.testing.assert_allclose(branch.points, np.column_stack([p.backlash + p.load + forced.real, -w * forced.imag]),
+                               rtol=0, atol=1e-9)
+    assert branch.stable.all() and branch.bifurcations == []
+
+
+MODEL = ARGUED.models(table1_pair())["impact"]
+CASE2 = DimensionlessParameters(load=0.08, omega=1.2, damping=0.5, error=0.12, restitution=0.555)
+
+
+def test_the_period_doubling_lies_inside_the_sweeps_bracket():
+    branch = continuation(MODEL, CASE2, "damping", 0.3, 0.2)
+    assert [b.kind for b in branch.bifurcations] == ["period-doubling"] and branch.end.startswith("left")
+    pd = branch.bifurcations[0]
+    assert 0.2125 < pd.value < 0.225
+    orbit = periodic_orbit(MODEL, dataclasses.replace(CASE2, damping=pd.value), x0=pd.point)
+    assert orbit.converged and abs(orbit.multipliers[0] + 1.0) < 1e-5
+    assert branch.stable[branch.values > pd.value].all() and not branch.stable[branch.values < pd.value].any()
+
+
+def test_the_branch_folds_where_a_multiplier_is_one_and_turns_back():
+    """From xi = 0.4 up: the stable branch folds at xi = 0.4464 (measured) and comes back
+    unstable; the multiplier through +1 is located there."""
+    branch = continuation(MODEL, CASE2, "damping", 0.4, 0.5)
+    folds = [b for b in branch.bifurcations if b.kind == "fold"]
+    assert len(folds) == 1 and folds[0].value == pytest.approx(0.4464, abs=1e-3)
+    top = int(np.argmax(branch.values))
+    assert branch.values[top] <= folds[0].value + 1e-6 and branch.values[-1] < branch.values[top]
+    assert branch.stable[:top].all() and not branch.stable[top + 2:].any()
+    orbit = periodic_orbit(MODEL, dataclasses.replace(CASE2, damping=folds[0].value), x0=folds[0].point)
+    assert abs(orbit.multipliers[0] - 1.0) < 1e-2
+
+
+def test_a_non_smooth_point_ends_the_branch_and_is_said():
+    """From xi = 0.5 down the stable branch meets a point where the map is not smooth at
+    xi = 0.43615 (measured; the step collapses there) and ends, rather than jump to the
+    unstable branch as it did before the step was bounded."""
+    branch = continuation(MODEL, CASE2, "damping", 0.5, 0.2)
+    assert "non-smooth" in branch.end and branch.values[-1] == pytest.approx(0.43615, abs=1e-4)
+    assert branch.stable.all() and branch.bifurcations == []
+
+
+def test_continuation_refuses_what_it_cannot_do():
+    model = ARGUED.models(table1_pair())["impact"]
+    p = DimensionlessParameters(load=0.08, omega=1.2, damping=0.5, error=0.12, restitution=0.555)
+    for kwargs, field in (({"vary": "speed"}, "vary"), ({"stop": 0.5}, "stop"), ({"start": float("nan")}, "start")):
+        args = {"vary": "damping", "start": 0.5, "stop": 0.4, **kwargs}
+        with pytest.raises(InvalidParameter) as info:
+            continuation(model, p, args.pop("vary"), args.pop("start"), args.pop("stop"))
+        assert info.value.field == field

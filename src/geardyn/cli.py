@@ -664,6 +664,49 @@ def orbit(model: Annotated[ModelChoice, typer.Option(help="impact (with tooth me
 
 @app.command()
 @_user_errors
+def continuation(vary: Annotated[VaryChoice, typer.Option(help="the continued parameter")] = VaryChoice.OMEGA,
+                 start: Annotated[float, typer.Option(help="first value (the orbit is found there)")] = 0.5,
+                 stop: Annotated[float, typer.Option(help="last value")] = 2.5,
+                 model: Annotated[ModelChoice, typer.Option(help="impact (with tooth meshing impacts) or impact-free")] = ModelChoice.IMPACT,
+                 period: Annotated[int, typer.Option(help="the orbit's period k in mesh periods")] = 1,
+                 load: LoadOpt = 0.1,
+                 omega: OmegaOpt = 1.2,
+                 damping: DampingOpt = 0.15,
+                 error: ErrorOpt = 0.2,
+                 backlash: BacklashOpt = 1.0,
+                 restitution: RestitutionOpt = None,
+                 stiffness: StiffnessOpt = None,
+                 stiffness_ratio: StiffnessRatioOpt = None,
+                 friction: FrictionOpt = None,
+                 switching: SwitchingOpt = None,
+                 pulse_time: PulseTimeOpt = None,
+                 impact_stiffness: ImpactStiffnessOpt = None,
+                 boundary_law: BoundaryLawOpt = None,
+                 boundary_restitution: BoundaryRestitutionOpt = None,
+                 damping_rule: DampingRuleOpt = None,
+                 damping_in_backlash: DampingInBacklashOpt = None,
+                 law: LawOpt = None,
+                 x0: Annotated[tuple[float, float] | None, typer.Option(
+                     "--x0", help="the guess (x, v) of the first orbit (default: the settled state from rest)")] = None,
+                 config: ConfigOpt = None,
+                 as_json: JsonOpt = False) -> None:
+    """A branch of periodic orbits over one parameter, with its period-doublings and folds located."""
+    from geardyn.analysis.continuation import continuation as follow
+    from geardyn.dynamics.simulate import check_state
+
+    options = ModelOptions.of(locals())
+    (m,) = build_models(model.value, options, _config(config).gear_pair()).values()
+    base = _dimensionless(load, omega, damping, error, backlash, restitution, law, impact_stiffness)
+    branch = follow(m, base, vary.value, start, stop, period, x0=None if x0 is None else check_state(x0))
+    payload = {"branches": [branch.record()], "bifurcations": [b.record() for b in branch.bifurcations]}
+    rows = [("points", str(branch.values.size)), ("end", branch.end),
+            ("stable points", f"{int(branch.stable.sum())} of {branch.stable.size}"),
+            *((f"{b.kind}", f"{vary.value} = {b.value:.8f}") for b in branch.bifurcations)]
+    _emit(payload, as_json, _table(f"period-{period} branch over {vary.value}, {m.name} model", None, rows))
+
+
+@app.command()
+@_user_errors
 def bifurcation(model: Annotated[ModelsChoice, typer.Option(help="impact, impact-free or both (the options of the impact model alone then shape its impact model)")] = ModelsChoice.BOTH,
                 vary: Annotated[VaryChoice, typer.Option(help="the swept parameter")] = VaryChoice.OMEGA,
                 start: Annotated[float, typer.Option(help="first value")] = 0.5,

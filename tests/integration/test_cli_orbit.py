@@ -34,3 +34,22 @@ def test_orbit_gives_the_point_and_its_multipliers(runner):
                                            (("--model", "impact-free", "--boundary-law", "force"), "impact model only")])
 def test_bad_input_is_one_line(runner, args, mention):
     assert_user_error(run(runner, "orbit", *args, "--json"), mention)
+
+
+def test_continuation_gives_the_branch_and_its_bifurcations(runner):
+    """The period-1 branch of Case 2 (force law, shared damping) from xi = 0.3 to 0.2: the
+    period-doubling at 0.217567 (tests/unit/analysis/test_continuation.py)."""
+    data = ok_json(runner, "continuation", "--vary", "damping", "--start", "0.3", "--stop", "0.2", "--load", "0.08",
+                   "--damping", "0.3", "--error", "0.12", "--boundary-law", "force", "--damping-rule", "shared",
+                   "--restitution", "0.555")
+    (branch,) = data["branches"]
+    assert len(branch["values"]) == len(branch["points"]) == len(branch["multipliers"]) == len(branch["stable"])
+    assert branch["values"][0] == 0.3 and branch["end"].startswith("left")
+    assert [(b["kind"], b["period"]) for b in data["bifurcations"]] == [("period-doubling", 1)]
+    assert data["bifurcations"][0]["value"] == pytest.approx(0.217567, abs=1e-5)
+
+
+@pytest.mark.parametrize("args, mention", [(("--start", "0.3", "--stop", "0.3"), "stop"),
+                                           (("--vary", "speed"), "vary"), (("--period", "0"), "period")])
+def test_continuation_bad_input_is_one_line(runner, args, mention):
+    assert_user_error(run(runner, "continuation", *args, "--json"), mention)

@@ -144,9 +144,11 @@ def continuation(model: Model, base: DimensionlessParameters, vary: str, start: 
     the range)."""
     if vary not in {f.name for f in dataclasses.fields(DimensionlessParameters)}:
         raise InvalidParameter("vary", f"must be a field of DimensionlessParameters, got {vary!r}")
-    for name, value in (("start", start), ("stop", stop)):
-        if not (isinstance(value, (int, float)) and math.isfinite(value)):
+    for name, value in (("start", start), ("stop", stop), ("step", 1.0 if step is None else step)):
+        if isinstance(value, bool) or not (isinstance(value, (int, float)) and math.isfinite(value)):
             raise InvalidParameter(name, f"must be a finite number, got {value!r}")
+    if step is not None and not step > 0.0:
+        raise InvalidParameter("step", f"must be positive, got {step!r}")
     if start == stop:
         raise InvalidParameter("stop", "must differ from start")
     max_points = check_count("max_points", max_points, 2, 10**6)
@@ -155,7 +157,7 @@ def continuation(model: Model, base: DimensionlessParameters, vary: str, start: 
     if not first.converged:
         raise InvalidParameter("x0", f"no period-{period} orbit found at {vary} = {start:g} to continue from")
     direction = 1.0 if stop > start else -1.0
-    ds = abs(step) if step else 0.01 * abs(stop - start)
+    ds = step if step is not None else 0.01 * abs(stop - start)
     u = np.array([*first.point, start])
     m = first.monodromy
     t = _tangent(problem.jacobian(u, m), np.array([0.0, 0.0, direction]))

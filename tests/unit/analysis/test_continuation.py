@@ -83,8 +83,9 @@ def test_a_non_smooth_point_ends_the_branch_and_is_said():
 def test_continuation_refuses_what_it_cannot_do():
     model = ARGUED.models(table1_pair())["impact"]
     p = DimensionlessParameters(load=0.08, omega=1.2, damping=0.5, error=0.12, restitution=0.555)
-    for kwargs, field in (({"vary": "speed"}, "vary"), ({"stop": 0.5}, "stop"), ({"start": float("nan")}, "start")):
+    for kwargs, field in (({"vary": "speed"}, "vary"), ({"stop": 0.5}, "stop"), ({"start": float("nan")}, "start"),
+                          ({"start": True}, "start"), ({"step": -0.01}, "step"), ({"step": float("nan")}, "step")):
         args = {"vary": "damping", "start": 0.5, "stop": 0.4, **kwargs}
         with pytest.raises(InvalidParameter) as info:
-            continuation(model, p, args.pop("vary"), args.pop("start"), args.pop("stop"))
+            continuation(model, p, args.pop("vary"), args.pop("start"), args.pop("stop"), **args)
         assert info.value.field == field

@@ -866,7 +866,7 @@ def readings(quick: Annotated[bool, typer.Option("--quick", help="the quick grid
                  "--workers", help="local worker processes (1 to 64; default 2)")] = None,
              scheduler: SchedulerOpt = None, as_json: JsonOpt = False, overwrite: OverwriteOpt = False) -> None:
     """The readings study: every reading of the declared grid scored on the paper's results."""
-    from geardyn.report.readings import GROUPS, declared_grid, dynamic_tasks, readings_run, transition_share
+    from geardyn.report.readings import GROUPS, declared_grid, dynamic_tasks, readings_run, score_row
 
     out_target, plot_target = _target(out_file, "readings"), _target(plot, "plot", "plot")
     _claim(out_target, plot_target, overwrite=overwrite)
@@ -888,8 +888,7 @@ def readings(quick: Annotated[bool, typer.Option("--quick", help="the quick grid
         outcome["out"] = str(out_file)
     if plot_target is not None:
         outcome["plot"] = str(plot)
-    rows = [[r["label"], *(f"{r['scores'][g][0]}/{r['scores'][g][1]}" for g in GROUPS),
-             f"{100 * transition_share(r):.0f}%"] for r in outcome["readings"]]
+    rows = [score_row(r) for r in outcome["readings"]]
     short = [g.replace("Tables ", "T").replace("Table ", "T").replace("Cases ", "C") for g in GROUPS]
     _emit(outcome, as_json, _table(f"readings study (within tolerance / judged): chosen {outcome['chosen']['label']}; "
                                    f"goal met by {len(outcome['goal_met'])}", ["reading", *short, "T7-10"], rows))

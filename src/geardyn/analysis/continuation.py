@@ -23,7 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from geardyn.analysis.orbits import SHOOTING, periodic_orbit, stroboscopic_map
+from geardyn.analysis.orbits import SHOOTING, multipliers, periodic_orbit, stroboscopic_map
 from geardyn.dynamics.codes import Status
 from geardyn.dynamics.simulate import Integration, Model
 from geardyn.parameters.dimensionless import DimensionlessParameters
@@ -128,11 +128,6 @@ def _tests(m: np.ndarray) -> dict[str, float]:
     return {kind: float(np.linalg.det(m - mu * np.eye(2))) for kind, mu in KINDS.items()}
 
 
-def _multipliers(m: np.ndarray) -> np.ndarray:
-    values = np.linalg.eigvals(m)
-    return values[np.argsort(-np.abs(values))]
-
-
 def continuation(model: Model, base: DimensionlessParameters, vary: str, start: float, stop: float, period: int = 1,
                  x0: tuple[float, float] | None = None, step: float | None = None, max_points: int = 2000,
                  tol: float = 1e-10, locate_tol: float = 1e-8, integration: Integration = SHOOTING) -> Branch:
@@ -161,7 +156,7 @@ def continuation(model: Model, base: DimensionlessParameters, vary: str, start: 
     u = np.array([*first.point, start])
     m = first.monodromy
     t = _tangent(problem.jacobian(u, m), np.array([0.0, 0.0, direction]))
-    values, points, mults = [start], [u[:2].copy()], [_multipliers(m)]
+    values, points, mults = [start], [u[:2].copy()], [multipliers(m)]
     found: list[Bifurcation] = []
     low, high = min(start, stop), max(start, stop)
     while len(values) < max_points and low <= u[2] <= high and ds > MIN_STEP:
@@ -178,7 +173,7 @@ def continuation(model: Model, base: DimensionlessParameters, vary: str, start: 
         u, m = new, m_new
         values.append(float(u[2]))
         points.append(u[:2].copy())
-        mults.append(_multipliers(m))
+        mults.append(multipliers(m))
         ds = min(ds * 1.5, 0.05 * abs(stop - start))
     if ds <= MIN_STEP:
         end = (f"a non-smooth point of the map at {vary} = {u[2]:.8g} (a grazing impact or a change of the "

@@ -75,7 +75,8 @@ def stroboscopic_map(model: Model, params: DimensionlessParameters, x: tuple[flo
     return run.poincare[-1].copy(), monodromy(run.tangents), status
 
 
-def _multipliers(m: np.ndarray) -> np.ndarray:
+def multipliers(m: np.ndarray) -> np.ndarray:
+    """The Floquet multipliers of a monodromy matrix, largest modulus first (NaN if it is not finite)."""
     values = np.linalg.eigvals(m) if np.all(np.isfinite(m)) else np.full(2, np.nan + 0j)
     return values[np.argsort(-np.abs(values))]
 
@@ -117,6 +118,6 @@ def periodic_orbit(model: Model, params: DimensionlessParameters, period: int = 
         else:
             break                                   # no step reduces the residual: a kink of the map
     converged = status == Status.OK and residual <= tol * (1.0 + float(np.linalg.norm(x)))
-    return Orbit(point=(float(x[0]), float(x[1])), period=period, monodromy=m, multipliers=_multipliers(m),
+    return Orbit(point=(float(x[0]), float(x[1])), period=period, monodromy=m, multipliers=multipliers(m),
                  converged=bool(converged), residual=residual if math.isfinite(residual) else math.nan,
                  iterations=iterations, status=status)

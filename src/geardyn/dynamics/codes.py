@@ -150,3 +150,11 @@ def flags(codes: type[enum.IntEnum]) -> dict:
 
 __all__ = ["BoundaryLaw", "Coded", "Contact", "DampingRule", "ImpactKind", "ModelKind", "Outcome", "PulseTime",
            "StartState", "Status", "flags"]
+
+
+def label_of(value):
+    """What a user types and reads for an option's value: a code's ``label``, another
+    enum's value, anything else as it is."""
+    if isinstance(value, Coded):
+        return value.label
+    return value.value if isinstance(value, enum.Enum) else value

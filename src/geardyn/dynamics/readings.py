@@ -17,7 +17,7 @@ import dataclasses
 from dataclasses import dataclass
 from functools import cache
 
-from geardyn.dynamics.codes import BoundaryLaw, DampingRule, PulseTime, StartState
+from geardyn.dynamics.codes import BoundaryLaw, DampingRule, PulseTime, StartState, label_of
 from geardyn.dynamics.models import ImpactFreeModel, ImpactModel, MeshExcitation, StiffnessModel, start_point
 from geardyn.parameters.calibration import Calibration, calibrate
 from geardyn.parameters.dimensionless import DimensionlessParameters
@@ -78,7 +78,7 @@ class Reading:
     def changes(self) -> dict:
         """The readings that differ from the defaults, as labels (name -> label)."""
         default = Reading()
-        return {f.name: _label(getattr(self, f.name)) for f in dataclasses.fields(self)
+        return {f.name: label_of(getattr(self, f.name)) for f in dataclasses.fields(self)
                 if getattr(self, f.name) != getattr(default, f.name)}
 
     @property
@@ -88,7 +88,7 @@ class Reading:
 
     def record(self) -> dict:
         """Every reading by name, as labels."""
-        return {f.name: _label(getattr(self, f.name)) for f in dataclasses.fields(self)}
+        return {f.name: label_of(getattr(self, f.name)) for f in dataclasses.fields(self)}
 
     def calibration(self, pair: GearPair) -> Calibration:
         """The Table 2 calibration with this reading's K."""
@@ -127,9 +127,3 @@ def _models(reading: Reading, pair: GearPair) -> dict[str, ImpactModel | ImpactF
                          boundary_restitution=reading.boundary_restitution, damping_rule=reading.damping_rule,
                          **pulses)
     return {"impact": impact, "impact-free": ImpactFreeModel(excitation)}
-
-
-def _label(value):
-    if hasattr(value, "label"):
-        return value.label
-    return value.value if hasattr(value, "value") else value

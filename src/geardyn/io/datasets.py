@@ -4,7 +4,6 @@ attributes and provenance (package version, the gear pair, the model options).""
 from __future__ import annotations
 
 import dataclasses
-import enum
 import json
 import math
 from pathlib import Path
@@ -12,7 +11,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
-from geardyn.dynamics.codes import Coded, Contact, ImpactKind, Outcome, Status, flags
+from geardyn.dynamics.codes import Contact, ImpactKind, Outcome, Status, flags, label_of
 from geardyn.dynamics.steady_state import MAX_PERIOD
 from geardyn.io.files import write_atomic, write_zarr
 from geardyn.io.outputs import KIND_KEY, Target
@@ -48,11 +47,7 @@ def model_attributes(model) -> dict:
 
 
 def _plain(value):
-    if isinstance(value, Coded):
-        return value.label
-    if isinstance(value, enum.Enum):
-        return value.value
-    return dataclasses.asdict(value) if dataclasses.is_dataclass(value) else value
+    return dataclasses.asdict(value) if dataclasses.is_dataclass(value) else label_of(value)
 
 
 def model_provenance(model, **options) -> dict[str, str]:

@@ -208,25 +208,34 @@ def meets_goal(record: dict) -> bool:
     return right == claims and transition_share(record) >= GOAL_SHARE
 
 
-def _shares(records: list[dict]) -> np.ndarray:
-    """(readings, groups): the share within tolerance of each group, NaN where none is judged."""
-    return np.array([[r["scores"][g][0] / r["scores"][g][1] if r["scores"][g][1] else np.nan for g in GROUPS]
-                     for r in records]).reshape(-1, len(GROUPS))
+def score_row(record: dict) -> list[str]:
+    """A reading's row of the study's table: its label, each group's within / judged and its
+    share of the Tables 7-10 transitions."""
+    return [record["label"], *(f"{record['scores'][g][0]}/{record['scores'][g][1]}" for g in GROUPS),
+            f"{100 * transition_share(record):.0f}%"]
+
+
+def _figure(records: list[dict]):
+    """The heat map of the share within tolerance of each group (NaN where none is judged),
+    every reading in the protocol's order."""
+    from geardyn.plotting.readings import readings_figure
+
+    order = sorted(records, key=protocol_key, reverse=True)
+    shares = np.array([[r["scores"][g][0] / r["scores"][g][1] if r["scores"][g][1] else np.nan for g in GROUPS]
+                       for r in order]).reshape(-1, len(GROUPS))
+    return readings_figure([r["label"] for r in order], list(GROUPS), shares)
 
 
 def readings_section(records: list[dict], quick: bool) -> Section:
     """The study in the report: the protocol's choice, every reading's scores (a table) and
     the share within tolerance of every group for every reading (a figure)."""
     from geardyn.plotting.figures import png_bytes
-    from geardyn.plotting.readings import readings_figure
 
     chosen = choose(records)
     best = max(records, key=lambda r: (r["scores"]["Cases 1-4"][0], transition_share(r)))
-    order = sorted(records, key=protocol_key, reverse=True)
     table = Table("Every reading's scores (within tolerance / judged), in the protocol's order",
                   ["reading", *GROUPS, "Tables 7-10 share"],
-                  [[r["label"], *(f"{r['scores'][g][0]}/{r['scores'][g][1]}" for g in GROUPS),
-                    f"{100 * transition_share(r):.0f}%"] for r in order])
+                  [score_row(r) for r in sorted(records, key=protocol_key, reverse=True)])
     met = [r for r in records if meets_goal(r)]
     text = (f"{len(records)} readings ({'the quick grid' if quick else 'the declared grid'}, docs/model.md 9), each "
             "run through this report's own sections. The protocol chooses on Cases 1-4, then Table 9, then Table 2 "
@@ -244,8 +253,7 @@ def readings_section(records: list[dict], quick: bool) -> Section:
     checks = [Check("A reading of the grid meets issue 12's goal", bool(met),
                     "; ".join(r["label"] for r in met) or "none", claim=False)]
     figure = Figure("Share of each group's numbers within tolerance (claims confirmed for Cases 1-4), every reading "
-                    "in the protocol's order", png_bytes(readings_figure([r["label"] for r in order], list(GROUPS),
-                                                                         _shares(order))))
+                    "in the protocol's order", png_bytes(_figure(records)))
     return Section("readings", "The readings study (issue 12)", text, checks=checks, figures=[figure], tables=[table])
 
 
@@ -273,8 +281,6 @@ def readings_run(quick: bool = False, executor=2, out: Target | None = None, plo
         remove_record_folder(out.chunks)
     if plot is not None:
         from geardyn.plotting.figures import save_pngs
-        from geardyn.plotting.readings import readings_figure
 
-        order = sorted(records, key=protocol_key, reverse=True)
-        save_pngs([(plot.path, lambda: readings_figure([r["label"] for r in order], list(GROUPS), _shares(order)))])
+        save_pngs([(plot.path, lambda: _figure(records))])
     return outcome

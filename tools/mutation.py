@@ -1,9 +1,10 @@
-"""The mutation pass of issue 10, with mutmut 3 (``pip install "mutmut>=3.10,<3.11"``).
+"""The mutation pass of issues 10 and 24, with mutmut 3 (``pip install "mutmut>=3.10,<3.11"``).
 
-    python tools/mutation.py generate          # mutants of physics, dynamics, analysis, report
+    python tools/mutation.py generate          # mutants of physics, parameters, dynamics, analysis, report, io
     python tools/mutation.py sample            # a stratified random sample -> mutants/sample.txt
     python tools/mutation.py run [NAMES | @FILE]
     python tools/mutation.py score [@FILE]     # killed / tested per module and per layer
+    python tools/mutation.py survivors [@FILE] # the mutants no test caught (survived or reached by none)
 
 The configuration is ``[tool.mutmut]`` of pyproject.toml. Two corrections to mutmut's
 defaults, both measured on this code base:
@@ -28,9 +29,10 @@ import random
 import sys
 from pathlib import Path
 
-#: Sampling rates: the report's section builders take seconds per mutant, the rest less.
-RATES = {"report": 0.08}
-DEFAULT_RATE = 0.15
+#: Sampling rates per layer, for 100-200 mutants in each (a score within about 3 % at 90 %)
+#: and the whole sample within an hour on two cores; every module gives at least MINIMUM.
+RATES = {"report": 0.03, "analysis": 0.05, "physics": 0.03, "dynamics": 0.08, "io": 0.08, "parameters": 0.2}
+MINIMUM = 4
 SEED = 20261216
 
 
@@ -53,22 +55,30 @@ def sample() -> None:
     rng = random.Random(SEED)
     names = []
     for module, codes in _results().items():
-        rate = RATES.get(module.split(".")[1], DEFAULT_RATE)
         keys = sorted(codes)
-        names += rng.sample(keys, min(len(keys), max(10, round(rate * len(keys)))))
+        names += rng.sample(keys, min(len(keys), max(MINIMUM, round(RATES[module.split(".")[1]] * len(keys)))))
     Path("mutants/sample.txt").write_text("\n".join(names) + "\n")
     print(f"{len(names)} mutants in mutants/sample.txt")
+
+
+def _outcome(code: int | None) -> str:
+    """mutmut's exit code as an outcome: 0 survived, 33 no test reached the function."""
+    return "not run" if code is None else "survived" if code == 0 else "no tests" if code == 33 else "killed"
+
+
+def survivors(args: list[str]) -> None:
+    chosen = set(_names(args)) if args else None
+    for codes in _results().values():
+        for name, code in sorted(codes.items()):
+            if (chosen is None or name in chosen) and _outcome(code) in ("survived", "no tests"):
+                print(f"{_outcome(code):9s} {name}")
 
 
 def score(args: list[str]) -> None:
     chosen = set(_names(args)) if args else None
     layers: dict[str, collections.Counter] = collections.defaultdict(collections.Counter)
     for module, codes in _results().items():
-        c = collections.Counter()
-        for name, code in codes.items():
-            if chosen is None or name in chosen:
-                c["not run" if code is None else "killed" if code not in (0, 33) else
-                  "survived" if code == 0 else "no tests"] += 1
+        c = collections.Counter(_outcome(code) for name, code in codes.items() if chosen is None or name in chosen)
         tested = c["killed"] + c["survived"] + c["no tests"]
         if tested:
             print(f"{module:40s} {c['killed']:4d} / {tested:4d}  {100 * c['killed'] / tested:5.1f} %"
@@ -107,6 +117,8 @@ def main(argv: list[str]) -> None:
         sample()
     elif command == "score":
         score(args)
+    elif command == "survivors":
+        survivors(args)
     elif command in ("generate", "run"):
         m.run_stats_collection = _by_file(m.run_stats_collection)
         names = _names(args) if command == "run" else ["geardyn.physics.errors.*"]

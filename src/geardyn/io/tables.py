@@ -4,7 +4,7 @@ The first line is a comment that marks the file as geardyn's (``# geardyn_kind=t
 read back by :func:`geardyn.io.outputs.kind_of`, so that ``--overwrite`` replaces only
 geardyn's tables), then a header of column names with their units as suffixes (as the
 JSON keys have them), then one line per row. ``pandas.read_csv(path, comment="#")`` or
-``numpy.genfromtxt(path, delimiter=",", names=True, comments="#")`` read it.
+``numpy.genfromtxt(path, delimiter=",", names=True, skip_header=1)`` read it.
 """
 
 from __future__ import annotations

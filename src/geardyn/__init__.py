@@ -31,6 +31,8 @@ _LAZY = {
     "OperatingPoint": ("geardyn.physics.operating", "OperatingPoint"),
     "DimensionlessParameters": ("geardyn.parameters.dimensionless", "DimensionlessParameters"),
     "nondimensionalise": ("geardyn.parameters.dimensionless", "nondimensionalise"),
+    "OperatingPointSI": ("geardyn.parameters.operating_point", "OperatingPointSI"),
+    "at_operating_point": ("geardyn.parameters.operating_point", "at_operating_point"),
     "MeshExcitation": ("geardyn.dynamics.models", "MeshExcitation"),
     "ImpactModel": ("geardyn.dynamics.models", "ImpactModel"),
     "ImpactFreeModel": ("geardyn.dynamics.models", "ImpactFreeModel"),

@@ -9,7 +9,6 @@ from __future__ import annotations
 import contextvars
 import functools
 import logging
-import math
 import sys
 import warnings
 from contextlib import ExitStack
@@ -42,10 +41,11 @@ from geardyn.cli_options import (
     typed_options,
 )
 from geardyn.io.outputs import SUFFIXES, Target, claim
-from geardyn.parameters.calibration import DEFAULT_STIFFNESS
+from geardyn.parameters.calibration import DEFAULT_STIFFNESS, restitution_for
 from geardyn.parameters.config import GearConfig, load_config, named_pair_text, pair_names, template
+from geardyn.parameters.operating_point import DEFAULT_DAMPING_RATIO
 from geardyn.parameters.paper import PAPER_POWER_W, table1_config
-from geardyn.physics.contact import EXPONENTS, ContactStiffness, HysteresisLaw
+from geardyn.physics.contact import EXPONENTS, ContactStiffness
 from geardyn.physics.errors import GeardynWarning, InvalidParameter, check_count
 from geardyn.physics.switching import SwitchingReading
 
@@ -75,7 +75,7 @@ BacklashUmOpt = Annotated[float | None, typer.Option(
 ErrorUmOpt = Annotated[float | None, typer.Option(
     "--error-um", help="transmission error amplitude (um) of the operating point (default 0)")]
 DampingRatioOpt = Annotated[float | None, typer.Option(
-    "--damping-ratio", help=f"mesh damping ratio zeta of the operating point (xi = 2 zeta; default {0.05:g})")]
+    "--damping-ratio", help=f"mesh damping ratio zeta of the operating point (xi = 2 zeta; default {DEFAULT_DAMPING_RATIO:g})")]
 TransientOpt = Annotated[int, typer.Option("--transient", help="transient mesh periods (per value of a sweep)")]
 SamplesOpt = Annotated[int, typer.Option("--samples", help="sampled mesh periods per value")]
 WorkersOpt = Annotated[int | None, typer.Option("--workers", help="local worker processes (1 to 64; default 1)")]
@@ -438,24 +438,6 @@ dynamic_options = shared_options({
     "damping_ratio": DampingRatioOpt, "restitution": RestitutionOpt, **MODEL_OPTIONS})
 
 
-def _law_and_restitution(law: HysteresisLaw | None, restitution: float | None, stiffness=None):
-    """The hysteresis law (default: Lankarani-Nikravesh), the restitution (default: the
-    Table 2 calibration for that law and the reading ``stiffness`` of K: mesh or pair,
-    palmgren with mesh, None with the default ``DEFAULT_STIFFNESS``) and the calibration."""
-    from geardyn.parameters.calibration import calibrate
-    from geardyn.parameters.paper import table1_pair
-    from geardyn.physics.contact import check_restitution
-
-    hysteresis = law or HysteresisLaw.LANKARANI_NIKRAVESH
-    with warnings.catch_warnings():          # the calibration's pair is always Table 1: no news for the user
-        warnings.simplefilter("ignore", GeardynWarning)
-        reading = ContactStiffness(getattr(stiffness, "value", stiffness)) if stiffness is not None else DEFAULT_STIFFNESS
-        cal = calibrate(table1_pair(), hysteresis,
-                        ContactStiffness.MESH if reading is ContactStiffness.PALMGREN else reading)
-    e = cal.restitution if restitution is None else check_restitution(restitution)
-    return hysteresis, e, cal
-
-
 MethodChoice = choices("MethodChoice", ("energy", "impulse"))
 ExponentChoice = choices("ExponentChoice", EXPONENTS)
 
@@ -489,7 +471,7 @@ def impact(method: Annotated[MethodChoice, typer.Option(help="energy (paper 3.2)
     source = stiffness or DEFAULT_STIFFNESS
     speeds = _velocities(velocity)
     gp = _config(config).gear_pair()
-    hysteresis, e, cal = _law_and_restitution(law, restitution, source)
+    hysteresis, e, cal = restitution_for(law, restitution, source)
     mass = gp.equivalent_mass
     histories = {}
     if method == "impulse":
@@ -552,7 +534,7 @@ def switching(speed: Annotated[float, typer.Option(help="pinion speed (r/min)")]
     cfg = _config(config)
     gp = cfg.gear_pair()
     op = OperatingPoint(speed, power)
-    hysteresis, e, _ = _law_and_restitution(law, restitution, stiffness)
+    hysteresis, e, _ = restitution_for(law, restitution, stiffness)
     cycle = switching_impacts(gp, op, e, hysteresis, stiffness=stiffness, reading=reading,
                               lubrication=cfg.lubrication_model())
     pct = cycle.stage_percentages
@@ -623,73 +605,49 @@ def _executor(workers: int | None, scheduler: str | None):
         raise InvalidParameter("scheduler", f"cannot reach a Dask scheduler at {scheduler!r}: {reason}") from None
 
 
-def _dimensionless(load: float, omega: float, damping: float, error: float, backlash: float,
-                   restitution: float | None, law: HysteresisLaw | None, impact_stiffness=None):
-    """The dimensionless parameters of a command, with the restitution calibrated for the
-    hysteresis law and the reading of K by default."""
-    from geardyn.parameters.dimensionless import DimensionlessParameters
-
-    _, e, _ = _law_and_restitution(law, restitution, impact_stiffness)
-    return DimensionlessParameters(load=load, omega=omega, damping=damping, error=error, backlash=backlash,
-                                   restitution=e)
+#: The options of a physical operating point (the fields of :class:`OperatingPointSI`, by
+#: the name of the command's argument).
+PHYSICAL = {"speed": "speed_rpm", "torque": "torque_Nm", "power": "power_W", "backlash_um": "backlash_um",
+            "error_um": "error_um", "damping_ratio": "damping_ratio"}
+#: The dimensionless numbers that a physical operating point replaces.
+NUMBERS = ("load", "omega", "damping", "error", "backlash")
 
 
-#: The options of a physical operating point, and the damping ratio it takes by default.
-PHYSICAL = ("speed", "torque", "power", "backlash_um", "error_um", "damping_ratio")
-DEFAULT_DAMPING_RATIO = 0.05
-
-
-def _parameters(local: dict, model) -> tuple:
+def _parameters(ctx: typer.Context, model, shared: dict, **numbers: float) -> tuple:
     """A command's dimensionless parameters and, where it was given one, its physical
-    operating point (None otherwise): ``local`` the command's arguments, its typer context
-    ``ctx`` (which tells an option typed from its default) and its ``shared`` options among
-    them. The operating point
-    (--speed, --torque or --power, --backlash-um, optional --error-um and --damping-ratio)
-    is made dimensionless with the model's pair
-    (:func:`~geardyn.parameters.dimensionless.nondimensionalise`) and refused beside any
-    dimensionless number given on the command line."""
-    from geardyn.parameters.dimensionless import nondimensionalise
-    from geardyn.physics.operating import OperatingPoint
+    operating point (an :class:`~geardyn.parameters.operating_point.AtOperatingPoint`,
+    else None): ``numbers`` the command's dimensionless numbers (load, omega, damping,
+    error, backlash), ``shared`` its shared options (the operating point, the restitution
+    and the model options), ``ctx`` its typer context (which tells an option typed from its
+    default). An operating point is refused beside any dimensionless number given on the
+    command line."""
+    from geardyn.parameters.dimensionless import DimensionlessParameters
+    from geardyn.parameters.operating_point import OperatingPointSI, at_operating_point
 
-    shared = local["shared"]
-    base = _dimensionless(local["load"], local["omega"], local["damping"], local["error"], local["backlash"],
-                          shared["restitution"], shared["law"], shared["impact_stiffness"])
-    given = {k: shared[k] for k in PHYSICAL if shared[k] is not None}
+    given = {field: shared[name] for name, field in PHYSICAL.items() if shared[name] is not None}
     if not given:
-        return base, None
-    context = local["ctx"]
-    for name in ("load", "omega", "damping", "error", "backlash"):
-        if getattr(context.get_parameter_source(name), "name", None) == "COMMANDLINE":
+        _, e, _ = restitution_for(shared["law"], shared["restitution"], shared["impact_stiffness"])
+        return DimensionlessParameters(**numbers, restitution=e), None
+    for name in NUMBERS:
+        if getattr(ctx.get_parameter_source(name), "name", None) == "COMMANDLINE":
             raise InvalidParameter(name, "give the dimensionless numbers or a physical operating point "
                                          "(--speed ...), not both")
     for name in ("speed", "backlash_um"):
-        if name not in given:
+        if PHYSICAL[name] not in given:
             raise InvalidParameter(name, f"the operating point needs --{name.replace('_', '-')}")
-    if ("torque" in given) == ("power" in given):
-        raise InvalidParameter("torque", "the operating point needs --torque or --power (one of them)")
-    speed = given["speed"]
-    power = given["power"] if "power" in given else given["torque"] * 2.0 * math.pi * speed / 60.0
-    zeta, error_um = given.get("damping_ratio", DEFAULT_DAMPING_RATIO), given.get("error_um", 0.0)
-    ex = model.excitation
-    _omegas("speed", np.array([speed]), model)
-    params, sc = nondimensionalise(ex.pair, OperatingPoint(speed, power), given["backlash_um"] * 0.5e-6, zeta,
-                                   error_um * 1e-6, restitution=base.restitution, coupling=ex.coupling)
-    record = {"speed_rpm": speed, "power_W": power, "torque_Nm": power / (2.0 * math.pi * speed / 60.0),
-              "backlash_um": given["backlash_um"], "error_um": error_um, "damping_ratio": zeta,
-              "natural_frequency_rad_s": sc.natural_frequency, "mean_stiffness_N_per_m": sc.mean_stiffness,
-              "half_backlash_m": sc.half_backlash, "force_unit_N": sc.force,
-              "dimensionless": {"load": params.load, "omega": params.omega, "damping": params.damping,
-                                "error": params.error}}
-    return params, record
+    at = at_operating_point(model.excitation.pair, OperatingPointSI(**given), restitution=shared["restitution"],
+                            law=shared["law"], impact_stiffness=shared["impact_stiffness"],
+                            coupling=model.excitation.coupling)
+    return at.params, at
 
 
-def _operating_row(record: dict | None) -> list[tuple[str, str]]:
+def _operating_row(operating) -> list[tuple[str, str]]:
     """The table row of an operating point's dimensionless values (none without one)."""
-    if record is None:
+    if operating is None:
         return []
-    d = record["dimensionless"]
+    d = operating.params
     return [("dimensionless parameters of the operating point",
-             f"F = {d['load']:.6g}, omega = {d['omega']:.6g}, xi = {d['damping']:.6g}, eps = {d['error']:.6g}")]
+             f"F = {d.load:.6g}, omega = {d.omega:.6g}, xi = {d.damping:.6g}, eps = {d.error:.6g}")]
 
 
 def _speed_row(model, omega: float, payload: dict) -> tuple[str, str]:
@@ -743,25 +701,25 @@ def simulate(ctx: typer.Context, model: Annotated[ModelChoice, typer.Option(help
     out_target = _target(out_file, "trajectory")
     _claim(out_target, *plot_targets.values(), overwrite=overwrite)
     (m,) = build_models(model.value, options, _config(config).gear_pair()).values()
-    params, operating = _parameters(locals(), m)
+    params, operating = _parameters(ctx, m, shared, load=load, omega=omega, damping=damping, error=error, backlash=backlash)
     start = start_point(m, params, origin) if isinstance(origin, StartState) else origin
     tr, summary = trajectory_run(m, params, periods=periods, transient=transient, x0=start,
                                  integration=_integration(rtol), lyapunov=lyapunov, out=out_target,
                                  pair_source=_pair_source(config), operating_point=operating)
-    payload = summary.record() | ({} if operating is None else {"operating_point": operating})
+    payload = summary.record() | ({} if operating is None else {"operating_point": operating.record()})
     speed = _speed_row(m, params.omega, payload)
     si_rows = []
     if operating is not None:
         from geardyn.analysis.physical import si_results
 
-        payload["si"] = si = si_results(tr, operating["half_backlash_m"], operating["force_unit_N"])
+        payload["si"] = si = si_results(tr, operating.half_backlash_m, operating.force_unit_N)
         si_rows = [("dynamic transmission error (mean, RMS, peak to peak)",
                     f"{si['dte_mean_um']:.4g}, {si['dte_rms_um']:.4g}, {si['dte_pp_um']:.4g} um"),
                    ("dynamic mesh force (mean, largest)", f"{si['mesh_force_mean_N']:.5g}, {si['mesh_force_max_N']:.5g} N"),
                    ("dynamic factor (largest mesh force / static load)", f"{si['dynamic_factor']:.4f}"),
                    ("largest boundary impact force", "-" if si["boundary_impact_force_max_N"] is None
                     else f"{si['boundary_impact_force_max_N']:.5g} N")]
-    length, unit = (1.0, "b_c") if operating is None else (operating["half_backlash_m"] * 1e6, "um")
+    length, unit = (1.0, "b_c") if operating is None else (operating.half_backlash_m * 1e6, "um")
     complete = tr.status == Status.OK                   # a failed run has no steady response to analyse
     orders, amplitude = spectrum(tr) if complete else (np.zeros(0), np.zeros(0))
     payload["spectrum"] = {"unit": unit, "mesh_harmonics": [a * length for a in mesh_harmonics(orders, amplitude)]
@@ -771,7 +729,7 @@ def simulate(ctx: typer.Context, model: Annotated[ModelChoice, typer.Option(help
     if plot_targets:
         from geardyn.plotting import dynamics as figs
 
-        mesh_hz = None if operating is None else operating["speed_rpm"] / 60.0 * m.excitation.pair.pinion.teeth
+        mesh_hz = None if operating is None else operating.point.speed_rpm / 60.0 * m.excitation.pair.pinion.teeth
         factories = {"phase": lambda: figs.phase_figure({f"{m.name} model": tr}), "poincare": lambda: figs.poincare_figure(tr),
                      "force": lambda: figs.force_time_figure(tr), "time": lambda: figs.time_history_figure(tr),
                      "spectrum": lambda: figs.spectrum_figure(orders, amplitude * length, unit, mesh_hz)}
@@ -816,19 +774,19 @@ def orbit(ctx: typer.Context, model: Annotated[ModelChoice, typer.Option(help="i
 
     options, origin = ModelOptions.of(shared), initial_state(x0, start_state)
     (m,) = build_models(model.value, options, _config(config).gear_pair()).values()
-    params, operating = _parameters(locals(), m)
+    params, operating = _parameters(ctx, m, shared, load=load, omega=omega, damping=damping, error=error, backlash=backlash)
     if isinstance(origin, StartState):
         found = periodic_orbit(m, params, period, settle=transient, start=start_point(m, params, origin))
     else:
         found = periodic_orbit(m, params, period, x0=origin)
-    payload = found.record() | ({} if operating is None else {"operating_point": operating})
+    payload = found.record() | ({} if operating is None else {"operating_point": operating.record()})
     si_rows = []
     if operating is not None and found.converged:
         from geardyn.analysis.physical import si_results
         from geardyn.dynamics.simulate import simulate
 
         tr = simulate(m, params, periods=period, transient=0, x0=found.point)
-        payload["si"] = si = si_results(tr, operating["half_backlash_m"], operating["force_unit_N"])
+        payload["si"] = si = si_results(tr, operating.half_backlash_m, operating.force_unit_N)
         si_rows = [("DTE over the orbit (RMS, peak to peak)", f"{si['dte_rms_um']:.4g}, {si['dte_pp_um']:.4g} um"),
                    ("dynamic factor over the orbit", f"{si['dynamic_factor']:.4f}")]
     rows = [("converged", f"{found.converged} ({found.iterations} Newton steps, residual {found.residual:.2e})"),
@@ -869,7 +827,7 @@ def continuation(ctx: typer.Context, vary: Annotated[VaryChoice, typer.Option(he
     plot_target = _target(plot, "plot", "plot")
     _claim(plot_target, overwrite=overwrite)
     (m,) = build_models(model.value, options, _config(config).gear_pair()).values()
-    base, operating = _parameters(locals(), m)
+    base, operating = _parameters(ctx, m, shared, load=load, omega=omega, damping=damping, error=error, backlash=backlash)
     if max_period < period:
         raise InvalidParameter("max_period", f"must be at least --period ({period}), got {max_period}")
     brute = None
@@ -883,7 +841,7 @@ def continuation(ctx: typer.Context, vary: Annotated[VaryChoice, typer.Option(he
     payload = {"vary": vary.value, "branches": [b.record() for b in branches], "bifurcations": [b.record() for b in found]}
     rpm_per_omega = None
     if operating is not None:
-        payload["operating_point"] = operating
+        payload["operating_point"] = operating.record()
         if vary is VaryChoice.OMEGA:                      # an engineer reads the bifurcations in r/min
             from geardyn.parameters.dimensionless import pinion_speed_rpm
 
@@ -938,7 +896,7 @@ def bifurcation(ctx: typer.Context, model: Annotated[ModelsChoice, typer.Option(
     _claim(out_target, plot_target, overwrite=overwrite)
     executor = _executor(workers, scheduler)
     models = build_models(model.value, options, _config(config).gear_pair())
-    base, operating = _parameters(locals(), next(iter(models.values())))
+    base, operating = _parameters(ctx, next(iter(models.values())), shared, load=load, omega=omega, damping=damping, error=error, backlash=backlash)
     field, swept, rpm_per_omega = vary.value, values, None
     if vary is SweepChoice.SPEED:
         field, swept, rpm_per_omega = "omega", *_speeds(values, operating, next(iter(models.values())))
@@ -959,7 +917,7 @@ def bifurcation(ctx: typer.Context, model: Annotated[ModelsChoice, typer.Option(
     if operating is not None:
         from geardyn.analysis.physical import sweep_si
 
-        payload["operating_point"] = operating
+        payload["operating_point"] = operating.record()
         for name, runs in results.items():
             for r, record in zip(runs, payload["models"][name]):
                 record["si"] = sweep_si(r, base, operating)
@@ -1030,7 +988,7 @@ def response(ctx: typer.Context, model: Annotated[ModelChoice, typer.Option(help
     executor = _executor(workers, scheduler)
     models = build_models(model.value, options, _config(config).gear_pair())
     (m,) = models.values()
-    base, operating = _parameters(locals(), m)
+    base, operating = _parameters(ctx, m, shared, load=load, omega=omega, damping=damping, error=error, backlash=backlash)
     swept, scale = values, 1.0
     if vary is ResponseChoice.SPEED:
         swept, scale = _speeds(values, operating, m)
@@ -1055,10 +1013,10 @@ def response(ctx: typer.Context, model: Annotated[ModelChoice, typer.Option(help
     if vary is ResponseChoice.SPEED:
         payload["omega_values"] = swept.tolist()
     if operating is not None:
-        payload["operating_point"] = operating
+        payload["operating_point"] = operating.record()
     if out_target is not None:
         payload["out"] = str(out_file)
-    length, unit = (operating["half_backlash_m"] * 1e6, "um") if operating is not None else (1.0, "b_c")
+    length, unit = (operating.half_backlash_m * 1e6, "um") if operating is not None else (1.0, "b_c")
 
     def curve(c):
         """One direction drawn: the RMS DTE and the jumps in ``unit``, the dynamic factor."""
@@ -1087,32 +1045,15 @@ def response(ctx: typer.Context, model: Annotated[ModelChoice, typer.Option(help
     _emit(payload, as_json, _table(f"frequency response over {vary.value}, {m.name} model", None, rows))
 
 
-def _speeds(values: np.ndarray, operating: dict | None, model) -> tuple[np.ndarray, float]:
+def _speeds(values: np.ndarray, operating, model) -> tuple[np.ndarray, float]:
     """The omegas of a sweep over the pinion speeds ``values`` (r/min) and the r/min per unit
     omega of the model's pair. Only omega changes: the load F, and so the torque, stay those
     of the operating point (with --power, the torque at its --speed)."""
+    from geardyn.parameters.operating_point import speeds_to_omegas
+
     if operating is None:
         raise InvalidParameter("vary", "a sweep over speed needs an operating point (--speed, --torque, --backlash-um)")
-    return _omegas("start", values, model)
-
-
-def _omegas(name: str, speeds: np.ndarray, model) -> tuple[np.ndarray, float]:
-    """The omegas of the pinion speeds ``speeds`` (r/min) for the model's pair and its r/min
-    per unit omega; a speed outside the omega range is ``InvalidParameter(name)`` with the
-    pair's speed range."""
-    from geardyn.parameters.dimensionless import RANGES, pinion_speed_rpm
-
-    ex = model.excitation
-    unit = pinion_speed_rpm(ex.pair, 1.0, ex.coupling)
-    omegas = speeds / unit
-    low, high = RANGES["omega"].low, RANGES["omega"].high
-    if omegas.min() < low or omegas.max() > high:
-        span = f"{speeds.min():g}" if speeds.size == 1 else f"{speeds.min():g} to {speeds.max():g}"
-        raise InvalidParameter(name, f"{span} r/min is omega {omegas.min():.3g}"
-                                     + ("" if speeds.size == 1 else f" to {omegas.max():.3g}")
-                                     + f" for this pair, outside [{low:g}, {high:g}]: its speeds are {low * unit:.4g} "
-                                       f"to {high * unit:.4g} r/min (the mesh frequency over sqrt(k_m / m_e))")
-    return omegas, unit
+    return speeds_to_omegas(model.excitation.pair, values, model.excitation.coupling, "start")
 
 
 def _refine(models: dict, base, results: dict, records: dict) -> None:
@@ -1179,12 +1120,12 @@ def parameter_map(ctx: typer.Context, model: Annotated[ModelChoice, typer.Option
     _claim(out_target, plot_target, overwrite=overwrite)
     executor = _executor(workers, scheduler)
     (m,) = build_models(model.value, options, _config(config).gear_pair()).values()
-    base, operating = _parameters(locals(), m)
+    base, operating = _parameters(ctx, m, shared, load=load, omega=omega, damping=damping, error=error, backlash=backlash)
     with _Bar(counts[0] * counts[1], f"map over {', '.join(names)}", as_json) as advance:
         result = map_run(m, base, axes[0], axes[1], out=out_target, pair_source=_pair_source(config),
                          operating_point=operating, transient=transient, samples=samples,
                          executor=executor, progress=advance, x0=origin, integration=_integration(rtol))
-    payload = result.record() | ({} if operating is None else {"operating_point": operating})
+    payload = result.record() | ({} if operating is None else {"operating_point": operating.record()})
     if out_target is not None:
         payload["out"] = str(out_file)
 

@@ -171,7 +171,7 @@ class ModelOptions:
 
     @classmethod
     def of(cls, arguments: dict) -> ModelOptions:
-        """The options among a command's ``arguments`` (its ``locals()``: name -> value)."""
+        """The options among a command's shared option values ``arguments`` (name -> value)."""
         return cls(**{f.name: _label(arguments[f.name]) for f in dataclasses.fields(cls)})
 
     def given(self) -> dict:

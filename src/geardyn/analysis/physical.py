@@ -1,4 +1,4 @@
-"""Results in SI at the operating point the parameters were made from (issue 14): the
+"""Results in SI at the operating point the parameters were made from: the
 dynamic transmission error, the dynamic mesh force, the dynamic factor and the boundary
 impact forces, of one trajectory or of every value of a sweep.
 
@@ -20,6 +20,7 @@ import numpy as np
 
 from geardyn.analysis.summary import RESPONSE_FIELDS, response_statistics, sampled_boundary_impacts
 from geardyn.dynamics.simulate import Trajectory
+from geardyn.parameters.operating_point import AtOperatingPoint
 
 #: The SI results: key (unit suffix) -> (the dimensionless statistic, its scale: "length"
 #: b_c in um, "force" k_m b_c in N, "load" the static load F), and the long name.
@@ -42,12 +43,12 @@ def si_response(response: np.ndarray, load, half_backlash_m: float, force_unit_N
     return {key: r[..., RESPONSE_FIELDS.index(field)] * scale[kind] for key, (field, kind, _) in SI_QUANTITIES.items()}
 
 
-def sweep_si(result, base, operating_point: dict) -> dict[str, np.ndarray]:
+def sweep_si(result, base, operating_point: AtOperatingPoint) -> dict[str, np.ndarray]:
     """The :data:`SI_QUANTITIES` of every value of a sweep ``result``
     (:class:`~geardyn.analysis.sweep.SweepResult`) run from ``base`` at the physical
-    ``operating_point`` (the CLI's record: ``half_backlash_m``, ``force_unit_N``)."""
+    ``operating_point``."""
     load = result.values if result.vary == "load" else base.load
-    return si_response(result.response, load, operating_point["half_backlash_m"], operating_point["force_unit_N"])
+    return si_response(result.response, load, operating_point.half_backlash_m, operating_point.force_unit_N)
 
 
 def si_results(tr: Trajectory, half_backlash_m: float, force_unit_N: float) -> dict[str, float | None]:

@@ -17,6 +17,7 @@ from geardyn.dynamics.codes import Contact, ImpactKind, Outcome, Status, flags, 
 from geardyn.dynamics.steady_state import MAX_PERIOD
 from geardyn.io.files import write_atomic, write_zarr
 from geardyn.io.outputs import KIND_KEY, Target
+from geardyn.parameters.operating_point import AtOperatingPoint
 from geardyn.physics.friction import FrictionProfile
 from geardyn.physics.gear import GearPair
 from geardyn.physics.mesh_stiffness import COMPONENTS, GEARS, PAIRS, MeshStiffness
@@ -52,7 +53,7 @@ def _plain(value):
     return dataclasses.asdict(value) if dataclasses.is_dataclass(value) else label_of(value)
 
 
-def model_provenance(model, pair_source: str | None = None, operating_point: dict | None = None,
+def model_provenance(model, pair_source: str | None = None, operating_point: AtOperatingPoint | None = None,
                      **options) -> dict[str, str]:
     """netCDF-safe attributes of a result of ``model``: package version, the gear pair,
     every model option (``model_options``, :func:`model_attributes`) and the run's
@@ -62,7 +63,7 @@ def model_provenance(model, pair_source: str | None = None, operating_point: dic
     plain = {name: _plain(value) for name, value in options.items()}
     source = {} if pair_source is None else {"gear_pair_source": pair_source}
     if operating_point is not None:
-        source["operating_point"] = json.dumps(operating_point)
+        source["operating_point"] = json.dumps(operating_point.record())
     return {**provenance(model.excitation.pair, **plain), **source, "model_options": json.dumps(model_attributes(model))}
 
 
@@ -166,7 +167,7 @@ def trajectory_dataset(tr, model, **options) -> xr.Dataset:
     return ds
 
 
-def _response_variables(results, order, dims, base, operating_point: dict | None) -> dict:
+def _response_variables(results, order, dims, base, operating_point: AtOperatingPoint | None) -> dict:
     """The response statistics of sweep ``results`` (dimensionless) and, at an operating
     point, their SI quantities (:data:`~geardyn.analysis.physical.SI_QUANTITIES`)."""
     data = {name: (dims, np.array([r.response[o, i] for r, o in zip(results, order)]),
@@ -216,8 +217,7 @@ def sweep_dataset(results, model, base, title: str = "bifurcation sweep", **opti
     )
     point = options.get("operating_point")
     if point is not None and first.vary == "omega":
-        rpm_per_omega = point["speed_rpm"] / point["dimensionless"]["omega"]
-        ds = ds.assign_coords(speed_rpm=(first.vary, np.sort(first.values) * rpm_per_omega,
+        ds = ds.assign_coords(speed_rpm=(first.vary, np.sort(first.values) * point.rpm_per_omega,
                                          {"units": "1/min", "long_name": "pinion speed (r/min)"}))
     return ds
 

@@ -26,6 +26,7 @@ from geardyn.io.datasets import (
 )
 from geardyn.io.outputs import Target
 from geardyn.parameters.dimensionless import DimensionlessParameters
+from geardyn.parameters.operating_point import AtOperatingPoint
 
 
 #: The run options a result file records beside the model's (when the run was given them).
@@ -39,7 +40,7 @@ def _recorded(options: dict) -> dict:
 def trajectory_run(model: Model, params: DimensionlessParameters, *, periods: int, transient: int,
                    x0: tuple[float, float], integration: Integration, lyapunov: bool = False,
                    out: Target | None = None, pair_source: str | None = None,
-                   operating_point: dict | None = None) -> tuple[Trajectory, TrajectorySummary]:
+                   operating_point: AtOperatingPoint | None = None) -> tuple[Trajectory, TrajectorySummary]:
     """``simulate`` and :func:`~geardyn.analysis.summary.summarize` one trajectory (with the
     top Lyapunov exponent over the sampled periods from the same kernel run when
     ``lyapunov``); written to ``out`` with where the pair came from (``pair_source``) and
@@ -54,7 +55,7 @@ def trajectory_run(model: Model, params: DimensionlessParameters, *, periods: in
 
 def bifurcation_run(models: dict[str, Model], base: DimensionlessParameters, vary: str, values: Sequence[float], *,
                     out: Target | None = None, pair_source: str | None = None,
-                    operating_point: dict | None = None, title: str = "bifurcation sweep",
+                    operating_point: AtOperatingPoint | None = None, title: str = "bifurcation sweep",
                     **options) -> dict[str, list[SweepResult]]:
     """:func:`~geardyn.analysis.sweep.sweep` of every model (``options`` are the sweep's),
     by name; with ``out`` one file with a ``model`` dimension (its ``model_options``
@@ -77,7 +78,7 @@ def bifurcation_run(models: dict[str, Model], base: DimensionlessParameters, var
 
 def map_run(model: Model, base: DimensionlessParameters, first: tuple[str, Sequence[float]],
             second: tuple[str, Sequence[float]], *, out: Target | None = None, pair_source: str | None = None,
-            operating_point: dict | None = None, **options) -> MapResult:
+            operating_point: AtOperatingPoint | None = None, **options) -> MapResult:
     """:func:`~geardyn.analysis.sweep.parameter_map` (``options`` are its own); written to
     ``out``."""
     result = parameter_map(model, base, first, second, **options)

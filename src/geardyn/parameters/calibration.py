@@ -25,7 +25,7 @@ from scipy.optimize import brentq
 
 from geardyn.parameters.paper import table1_pair
 from geardyn.parameters.published import published
-from geardyn.physics.contact import ContactLaw, ContactStiffness, HysteresisLaw
+from geardyn.physics.contact import ContactLaw, ContactStiffness, HysteresisLaw, check_restitution
 from geardyn.physics.errors import GeardynWarning, InvalidParameter
 from geardyn.physics.gear import GearPair
 from geardyn.physics.impact import energy_impact, impulse_stiffness_for_duration
@@ -97,6 +97,18 @@ def default_restitution() -> float:
     in Python and on the command line alike: Table 2's calibration of the default reading
     (Lankarani-Nikravesh hysteresis, K the ``DEFAULT_STIFFNESS`` reading, the pair's own
     stiffness) on the paper's pair, 0.955 (docs/model.md 6.5)."""
+    return restitution_for()[1]
+
+
+def restitution_for(law: HysteresisLaw | None = None, restitution: float | None = None,
+                    stiffness: ContactStiffness | str | None = None) -> tuple[HysteresisLaw, float, Calibration]:
+    """The hysteresis law (default: Lankarani-Nikravesh), the restitution (``restitution``
+    when given, checked; else Table 2's calibration for that law and the reading
+    ``stiffness`` of K: mesh or pair, palmgren calibrated with mesh, None the
+    ``DEFAULT_STIFFNESS``) and the calibration, on the paper's pair."""
+    hysteresis = law or HysteresisLaw.LANKARANI_NIKRAVESH
+    reading = ContactStiffness(getattr(stiffness, "value", stiffness)) if stiffness is not None else DEFAULT_STIFFNESS
     with warnings.catch_warnings():              # the calibration's pair is always Table 1: no news
         warnings.simplefilter("ignore", GeardynWarning)
-        return calibrate(table1_pair()).restitution
+        cal = calibrate(table1_pair(), hysteresis, ContactStiffness.MESH if reading is ContactStiffness.PALMGREN else reading)
+    return hysteresis, cal.restitution if restitution is None else check_restitution(restitution), cal

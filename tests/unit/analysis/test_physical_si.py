@@ -1,7 +1,7 @@
 """SI results of every value of a sweep (geardyn.analysis.physical.sweep_si, issue 14).
 
 Reference (by hand, from the scales of the module docstring: length b_c, force k_m b_c,
-dynamic factor = largest mesh force / static load F): at the CLI's operating-point record
+dynamic factor = largest mesh force / static load F): at an operating point of
 ``half_backlash_m`` 50e-6 (50 um per unit of x) and ``force_unit_N`` 1.8e4, rows with
 x_mean 1.5 and 3.0 and force_max 1.0 and 3.0 give a mean DTE of 75 and 150 um and a
 largest mesh force of 18 000 and 54 000 N. In a sweep of the load (F 0.5 and 2.0) the
@@ -16,10 +16,13 @@ import numpy as np
 from geardyn.analysis.physical import sweep_si
 from geardyn.analysis.summary import RESPONSE_FIELDS
 from geardyn.analysis.sweep import SweepResult
-from geardyn.parameters.dimensionless import DimensionlessParameters
+from geardyn.parameters.dimensionless import DimensionlessParameters, Scales
+from geardyn.parameters.operating_point import AtOperatingPoint, OperatingPointSI
 
-OPERATING = {"half_backlash_m": 50e-6, "force_unit_N": 1.8e4, "speed_rpm": 1000.0}
 BASE = DimensionlessParameters(load=2.0, omega=1.2, damping=0.15, error=0.2)
+#: k_m 3.6e8 N/m over b_c 50 um: a force unit of 1.8e4 N.
+OPERATING = AtOperatingPoint(OperatingPointSI(speed_rpm=1000.0, backlash_um=100.0, power_W=1.0), BASE,
+                             Scales(half_backlash=50e-6, mean_stiffness=3.6e8, mass=1e-3))
 
 
 def _result(vary: str, values) -> SweepResult:

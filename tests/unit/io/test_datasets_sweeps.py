@@ -24,13 +24,16 @@ from geardyn.analysis.summary import RESPONSE_FIELDS
 from geardyn.analysis.sweep import sweep
 from geardyn.dynamics.codes import Contact
 from geardyn.io.datasets import sweep_dataset, write_netcdf
+from geardyn.parameters.dimensionless import Scales
+from geardyn.parameters.operating_point import AtOperatingPoint, OperatingPointSI
 
 pytestmark = pytest.mark.filterwarnings("ignore::geardyn.physics.errors.GeardynWarning")
 
 P = geardyn.DimensionlessParameters(load=0.08, omega=1.2, damping=0.5, error=0.12)
 OMEGAS = (1.4, 0.8, 1.1)
-OP = {"speed_rpm": 6000.0, "half_backlash_m": 50e-6, "force_unit_N": 1000.0,
-      "dimensionless": {"load": 0.08, "omega": 1.2, "damping": 0.5, "error": 0.12}}
+#: k_m 2e7 N/m over b_c 50 um: a force unit of 1000 N (the mass does not enter).
+OP = AtOperatingPoint(OperatingPointSI(speed_rpm=6000.0, backlash_um=100.0, power_W=1.0), P,
+                      Scales(half_backlash=50e-6, mean_stiffness=2e7, mass=1e-3))
 SI = {"dte_mean_um": ("x_mean", "um", 50.0), "dte_rms_um": ("x_rms", "um", 50.0), "dte_pp_um": ("x_pp", "um", 50.0),
       "dte_mesh_harmonic_um": ("x_mesh_harmonic", "um", 50.0), "mesh_force_mean_N": ("force_mean", "N", 1000.0),
       "mesh_force_max_N": ("force_max", "N", 1000.0), "dynamic_factor": ("force_max", "1", 1.0 / 0.08)}
@@ -112,7 +115,7 @@ def test_sweep_dataset_at_an_operating_point_in_si(runs, physical):
     _, up, down = runs
     ds = physical
     assert ds.attrs["title"] == "geardyn frequency response over omega, impact-free model"
-    assert json.loads(ds.attrs["operating_point"]) == OP
+    assert json.loads(ds.attrs["operating_point"]) == OP.record()
     for key, (field, units, scale) in SI.items():
         assert ds[key].attrs["units"] == units, key
         assert ds[key].dims == ("direction", "omega"), key

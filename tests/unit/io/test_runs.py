@@ -16,11 +16,16 @@ from geardyn.analysis.store import chunk_folder, is_chunk_folder
 from geardyn.dynamics.simulate import Integration, Trajectory
 from geardyn.io.outputs import Target, claim, kind_of
 from geardyn.io.runs import bifurcation_run, map_run, trajectory_run
+from geardyn.parameters.dimensionless import Scales
+from geardyn.parameters.operating_point import AtOperatingPoint, OperatingPointSI
 from geardyn.physics.errors import InvalidParameter
 
 pytestmark = pytest.mark.filterwarnings("ignore::geardyn.physics.errors.GeardynWarning")
 
 P = geardyn.DimensionlessParameters(load=0.08, omega=1.2, damping=0.5, error=0.12)
+#: An operating point recorded with the run: 1500 r/min, force unit k_m b_c = 2e7 x 50e-6 = 1000 N.
+POINT = AtOperatingPoint(OperatingPointSI(speed_rpm=1500.0, backlash_um=100.0, power_W=800.0), P,
+                         Scales(half_backlash=50e-6, mean_stiffness=2e7, mass=1e-3))
 #: Short runs: the tests are about what is returned and written, not about the dynamics.
 SHORT = {"transient": 10, "samples": 4}
 OMEGAS = [1.0, 1.2, 1.4]
@@ -41,7 +46,7 @@ def trajectory(tmp_path_factory):
     with claim(target):
         tr, summary = trajectory_run(model, P, periods=4, transient=10, x0=(0.0, 0.0), integration=Integration(),
                                      lyapunov=True, out=target, pair_source="paper Table 1",
-                                     operating_point={"speed_rpm": 1500.0})
+                                     operating_point=POINT)
     return model, tr, summary, target.path
 
 
@@ -70,7 +75,8 @@ def test_trajectory_run_writes_the_trajectory_with_its_provenance(trajectory):
         np.testing.assert_array_equal(ds["x"].values, tr.x)
         np.testing.assert_array_equal(ds["tau"].values, tr.time)
         assert ds.attrs["gear_pair_source"] == "paper Table 1"
-        assert json.loads(ds.attrs["operating_point"]) == {"speed_rpm": 1500.0}
+        point = json.loads(ds.attrs["operating_point"])
+        assert point == POINT.record() and point["speed_rpm"] == 1500.0 and point["force_unit_N"] == 1000.0
         options = json.loads(ds.attrs["options"])
         assert options["lyapunov"] is True and options["x0"] == [0.0, 0.0]
         assert options["integration"]["rtol"] == Integration().rtol

@@ -1,0 +1,127 @@
+"""A physical operating point made dimensionless, the restitution's calibration included:
+the one place where a pinion speed, a torque or power, a backlash, a transmission error
+and a damping ratio become the model's :class:`~geardyn.parameters.dimensionless.DimensionlessParameters`
+and the :class:`~geardyn.parameters.dimensionless.Scales` that take its results back to SI
+(docs/model.md 8; the command line's ``--speed ... --backlash-um``).
+
+    point = OperatingPointSI(speed_rpm=3000, torque_Nm=200, backlash_um=100)
+    at = at_operating_point(pair, point)        # at.params, at.scales, at.record()
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from geardyn.parameters.calibration import restitution_for
+from geardyn.parameters.dimensionless import (
+    RANGES,
+    DimensionlessParameters,
+    Scales,
+    nondimensionalise,
+    pinion_speed_rpm,
+)
+from geardyn.physics.contact import ContactStiffness, HysteresisLaw
+from geardyn.physics.errors import InvalidParameter
+from geardyn.physics.gear import GearPair
+from geardyn.physics.operating import OperatingPoint
+
+#: The mesh damping ratio zeta (of critical) of an operating point that gives none.
+DEFAULT_DAMPING_RATIO = 0.05
+
+
+@dataclass(frozen=True)
+class OperatingPointSI:
+    """A physical operating point: the pinion speed ``speed_rpm`` (r/min), the load as the
+    pinion torque ``torque_Nm`` (N m) or the transmitted power ``power_W`` (W), one of
+    them; the total backlash ``backlash_um`` (um: the model's half backlash b_c is half of
+    it), the amplitude of the static transmission error ``error_um`` (um) and the mesh
+    damping ratio ``damping_ratio`` (of critical: xi = 2 zeta)."""
+
+    speed_rpm: float
+    backlash_um: float
+    torque_Nm: float | None = None
+    power_W: float | None = None
+    error_um: float = 0.0
+    damping_ratio: float = DEFAULT_DAMPING_RATIO
+
+    def __post_init__(self) -> None:
+        if (self.torque_Nm is None) == (self.power_W is None):
+            raise InvalidParameter("torque", "the operating point needs --torque or --power (one of them)")
+
+    @property
+    def power(self) -> float:
+        """The transmitted power P = T1 omega_1 (W)."""
+        return self.power_W if self.power_W is not None else self.torque_Nm * 2.0 * math.pi * self.speed_rpm / 60.0
+
+    @property
+    def torque(self) -> float:
+        """The pinion torque T1 = P / omega_1 (N m)."""
+        return self.power / (2.0 * math.pi * self.speed_rpm / 60.0)
+
+
+@dataclass(frozen=True)
+class AtOperatingPoint:
+    """An operating point ``point`` made dimensionless: the model's ``params`` there and
+    the ``scales`` of its results (length b_c, force k_m b_c, time 1 / omega_n)."""
+
+    point: OperatingPointSI
+    params: DimensionlessParameters
+    scales: Scales
+
+    @property
+    def half_backlash_m(self) -> float:
+        return self.scales.half_backlash
+
+    @property
+    def force_unit_N(self) -> float:
+        """k_m b_c (N): the force of one unit of the dimensionless forces."""
+        return self.scales.force
+
+    @property
+    def rpm_per_omega(self) -> float:
+        """The pinion speed (r/min) of one unit of omega at this point."""
+        return self.point.speed_rpm / self.params.omega
+
+    def record(self) -> dict:
+        """The point as JSON (SI, unit suffixes) for outputs and files."""
+        p, sc, d = self.point, self.scales, self.params
+        return {"speed_rpm": p.speed_rpm, "power_W": p.power, "torque_Nm": p.torque, "backlash_um": p.backlash_um,
+                "error_um": p.error_um, "damping_ratio": p.damping_ratio,
+                "natural_frequency_rad_s": sc.natural_frequency, "mean_stiffness_N_per_m": sc.mean_stiffness,
+                "half_backlash_m": sc.half_backlash, "force_unit_N": sc.force,
+                "dimensionless": {"load": d.load, "omega": d.omega, "damping": d.damping, "error": d.error}}
+
+
+def speeds_to_omegas(pair: GearPair, speeds, coupling: bool = True, name: str = "speed") -> tuple[np.ndarray, float]:
+    """The omegas of the pinion speeds ``speeds`` (r/min) for ``pair`` and its r/min per
+    unit omega; a speed outside the omega range is ``InvalidParameter(name)`` with the
+    pair's speed range."""
+    speeds = np.asarray(speeds, dtype=float)
+    unit = pinion_speed_rpm(pair, 1.0, coupling)
+    omegas = speeds / unit
+    low, high = RANGES["omega"].low, RANGES["omega"].high
+    if omegas.min() < low or omegas.max() > high:
+        span = f"{speeds.min():g}" if speeds.size == 1 else f"{speeds.min():g} to {speeds.max():g}"
+        raise InvalidParameter(name, f"{span} r/min is omega {omegas.min():.3g}"
+                                     + ("" if speeds.size == 1 else f" to {omegas.max():.3g}")
+                                     + f" for this pair, outside [{low:g}, {high:g}]: its speeds are {low * unit:.4g} "
+                                       f"to {high * unit:.4g} r/min (the mesh frequency over sqrt(k_m / m_e))")
+    return omegas, unit
+
+
+def at_operating_point(pair: GearPair, point: OperatingPointSI, *, restitution: float | None = None,
+                       law: HysteresisLaw | None = None, impact_stiffness: ContactStiffness | str | None = None,
+                       coupling: bool = True) -> AtOperatingPoint:
+    """``point`` made dimensionless on ``pair``
+    (:func:`~geardyn.parameters.dimensionless.nondimensionalise`), with the restitution
+    given or calibrated for the hysteresis ``law`` and the reading ``impact_stiffness`` of
+    K (:func:`~geardyn.parameters.calibration.restitution_for`); a speed whose omega
+    leaves its range is ``InvalidParameter("speed")`` with the pair's speed range."""
+    speeds_to_omegas(pair, [point.speed_rpm], coupling)
+    _, e, _ = restitution_for(law, restitution, impact_stiffness)
+    params, sc = nondimensionalise(pair, OperatingPoint(point.speed_rpm, point.power), point.backlash_um * 0.5e-6,
+                                   point.damping_ratio, point.error_um * 1e-6, restitution=e, coupling=coupling)
+    return AtOperatingPoint(point, params, sc)

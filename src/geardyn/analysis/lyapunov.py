@@ -51,8 +51,8 @@ from typing import Protocol
 
 import numpy as np
 
-from geardyn.dynamics import _kernels as K
-from geardyn.dynamics.kernel_run import exponents, initial_mode, run_kernel
+from geardyn.dynamics import layout as L
+from geardyn.dynamics.kernel_run import advance, exponents, run_kernel
 from geardyn.dynamics.simulate import Integration, Model, check_state
 from geardyn.physics.errors import check_count
 from geardyn.parameters.dimensionless import DimensionlessParameters
@@ -84,13 +84,7 @@ class GearMap:
         return self.params.period
 
     def advance(self, states: np.ndarray, periods: int) -> int:
-        a = self.model.kernel_arguments(self.params)
-        modes = np.array([initial_mode(x, a.backlash) for x in states[:, 0]], dtype=np.int64)
-        status = np.zeros(len(states), dtype=np.int64)
-        i = self.integration
-        K.advance(a.numbers, a.table, a.pulses, a.events, states, modes, periods, i.rtol, i.atol, i.max_steps,
-                  i.chatter_velocity, status)
-        return int(status.max())
+        return advance(self.model.kernel_arguments(self.params), states, periods, self.integration)
 
     def __call__(self, states: np.ndarray) -> int:
         return self.advance(states, 1)
@@ -203,11 +197,11 @@ def variational_run(model: Model, params: DimensionlessParameters, periods: int 
     run = run_kernel(model.kernel_arguments(params), (x_start, v_start), periods, transient, integration,
                      restart=restart, tangent=True)
     counts, sums = run.counts, run.sums
-    names = dict(zip(("steps", "rejected", "evaluations"), (counts[K.C_STEPS], counts[K.C_REJECTED],
-                                                           counts[K.C_EVALS])))
+    names = dict(zip(("steps", "rejected", "evaluations"), (counts[L.C_STEPS], counts[L.C_REJECTED],
+                                                           counts[L.C_EVALS])))
     names.update(zip(_COUNT_NAMES[3:], run.events))
     return VariationalRun(growth=run.growth, poincare=run.poincare, poincare_contact=run.poincare_mode,
-                          trace_integral=float(sums[K.S_TRACE]), log_reset=float(sums[K.S_LOG_RESET]),
+                          trace_integral=float(sums[L.S_TRACE]), log_reset=float(sums[L.S_LOG_RESET]),
                           counts={name: int(c) for name, c in names.items()}, status=run.status,
                           period=params.period)
 

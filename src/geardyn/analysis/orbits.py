@@ -29,7 +29,7 @@ from typing import Protocol
 
 import numpy as np
 
-from geardyn.dynamics import _kernels as K
+from geardyn.dynamics.layout import E_KINKS
 from geardyn.dynamics.codes import ImpactKind, Outcome, Status
 from geardyn.dynamics.kernel_run import monodromy, run_kernel
 from geardyn.dynamics.simulate import Integration, Model, check_state, simulate
@@ -144,7 +144,7 @@ class GearMap:
         if status != Status.OK:
             return MapPoint(np.full(2, np.nan), np.full((2, 2), np.nan), status)
         return MapPoint(run.poincare[-1].copy(), monodromy(run.tangents), status,
-                        run.log if run.log.shape[0] < capacity else None, int(run.events[K.E_KINKS]))
+                        run.log if run.log.shape[0] < capacity else None, int(run.events[E_KINKS]))
 
     def settle(self, p: float | None, start: tuple[float, float], periods: int) -> np.ndarray:
         """The state after ``periods`` mesh periods from ``start`` (a point of the attractor)."""

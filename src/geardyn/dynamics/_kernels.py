@@ -45,6 +45,44 @@ from geardyn.dynamics.codes import (
     Outcome,
     Status,
 )
+from geardyn.dynamics.layout import (
+    C_EVALS,
+    C_LOG,
+    C_MAX_RUN,
+    C_REJECTED,
+    C_STEPS,
+    C_STICKS,
+    E_ENTRIES,
+    E_GRAZING,
+    E_KINKS,
+    E_LEAVES,
+    E_REBOUNDS,
+    E_STICKS,
+    M_BACKLASH,
+    M_ERROR,
+    M_HYSTERESIS,
+    M_KIND,
+    M_LAW,
+    M_LOAD,
+    M_OMEGA,
+    M_RESTITUTION,
+    M_XI,
+    N_COUNTS,
+    N_EVENTS,
+    P_A,
+    P_B,
+    P_KIND,
+    P_ORIGIN,
+    P_PAIR,
+    P_PEAK,
+    P_STARTS,
+    P_WIDTH,
+    R_ATOL,
+    R_FIXED_STEPS,
+    R_RTOL,
+    S_LOG_RESET,
+    S_TRACE,
+)
 
 # the codes of geardyn.dynamics.codes as plain ints (compile-time constants for numba)
 OK, MAX_STEPS, DIVERGED, STEP_UNDERFLOW = (int(c) for c in Status)
@@ -53,16 +91,6 @@ IMPACT_FREE = int(ModelKind.IMPACT_FREE)
 FORCE, PAPER, REBOUND_LAW, ABSORB = (int(c) for c in BoundaryLaw)
 REBOUND, ENTER, STICK, PULSE_IN_CONTACT, PULSE_DISENGAGED = (int(c) for c in Outcome)
 SURFACE_BOUNDARY, BACK_BOUNDARY = int(ImpactKind.SURFACE_BOUNDARY), int(ImpactKind.BACK_BOUNDARY)
-# the packed model numbers and the columns of a pulse row (models.PULSE_COLUMNS)
-M_KIND, M_LOAD, M_OMEGA, M_XI, M_ERROR, M_BACKLASH, M_RESTITUTION, M_HYSTERESIS, M_LAW = range(9)
-P_A, P_B, P_ORIGIN, P_WIDTH, P_PEAK, P_PAIR, P_KIND, P_STARTS = range(8)
-# indices of the counts array
-C_STEPS, C_REJECTED, C_LOG, C_MAX_RUN, C_STICKS, C_EVALS = 0, 1, 2, 3, 4, 5
-N_COUNTS = 6
-# indices of the events array (state events of the sampled periods) and of the sums array
-E_REBOUNDS, E_ENTRIES, E_STICKS, E_KINKS, E_LEAVES, E_GRAZING = range(6)
-N_EVENTS = 6
-S_TRACE, S_LOG_RESET = 0, 1
 # polishing a state event: Newton steps, and the residual |x - D| / max(1, D) that ends them
 NEWTON_STEPS, NEWTON_TOLERANCE = 4, 4e-16
 # locating a state event: probes of the step's Hermite arc, bisections, and their resolution in theta
@@ -281,7 +309,7 @@ def _rk4(t, x, v, a0, h, mode, seg, model, table, pulses, active):
 @kernel_inline
 def _step(t, x, v, a0, h, mode, seg, model, table, pulses, active, run, counts):
     """One step of the run's method: (x, v, error norm), the norm 0 for fixed RK4 steps."""
-    rtol, atol, fixed_steps = run[3], run[4], run[7]
+    rtol, atol, fixed_steps = run[R_RTOL], run[R_ATOL], run[R_FIXED_STEPS]
     if fixed_steps > 0:
         x1, v1 = _rk4(t, x, v, a0, h, mode, seg, model, table, pulses, active)
         counts[C_EVALS] += 3

@@ -14,10 +14,11 @@ import numpy as np
 from geardyn.dynamics import _kernels as K
 from geardyn.dynamics._jit import cached
 from geardyn.dynamics.codes import Contact
+from geardyn.dynamics.integration import Integration
+from geardyn.dynamics.layout import C_LOG, N_COUNTS, N_EVENTS, run_settings
 
 if TYPE_CHECKING:
     from geardyn.dynamics.models import KernelArguments
-    from geardyn.dynamics.simulate import Integration
 
 
 @dataclass(frozen=True)
@@ -108,18 +109,30 @@ def run_kernel(args: KernelArguments, x0: tuple[float, float], periods: int, tra
     n = periods * samples_per_period
     out = (np.empty(n), np.empty((n, 2)), np.empty(n, dtype=np.int64), np.empty((n, 2)),
            np.full((total + 1, 2), np.nan), np.zeros(total + 1, dtype=np.int64), np.empty((log_capacity, 5)),
-           np.zeros(K.N_COUNTS, dtype=np.int64), np.zeros(K.N_EVENTS, dtype=np.int64),
+           np.zeros(N_COUNTS, dtype=np.int64), np.zeros(N_EVENTS, dtype=np.int64),
            np.empty((periods if tangent else 0, 6)), np.zeros(2))
     work = (np.zeros(args.pulses.shape[0], dtype=np.bool_), np.empty(6), np.empty(6))
     i = integration
-    settings = (total, transient, samples_per_period, i.rtol, i.atol, i.max_steps, i.chatter_velocity, i.fixed_steps,
-                bool(restart), bool(tangent))
+    settings = run_settings(total, transient, samples_per_period, i.rtol, i.atol, i.max_steps, i.chatter_velocity,
+                            i.fixed_steps, restart, tangent)
     x, v = x0
     status, samples, done = K.integrate(args.numbers, args.table, args.pulses, args.events,
                                         (x, v, initial_mode(x, args.backlash)), settings, out, work)
     out_t, out_y, out_mode, out_force, poincare, poincare_mode, log, counts, events, growth, sums = out
-    logged = min(int(counts[K.C_LOG]), log_capacity)
+    logged = min(int(counts[C_LOG]), log_capacity)
     return KernelRun(status=int(status), time=out_t[:samples], y=out_y[:samples], mode=out_mode[:samples],
                      force=out_force[:samples], poincare=poincare, poincare_mode=poincare_mode, log=log[:logged],
                      counts=counts, events=events, growth=growth[:done, :2], tangents=growth[:done, 2:],
                      sums=sums)
+
+
+def advance(args: KernelArguments, states: np.ndarray, periods: int, integration: Integration) -> int:
+    """Advance each state of ``states`` (n, 2) of the model ``args`` by ``periods`` mesh
+    periods from tau = 0, in place (the kernel's batch map, one fresh run per state); the
+    worst status of the runs."""
+    modes = np.array([initial_mode(x, args.backlash) for x in states[:, 0]], dtype=np.int64)
+    status = np.zeros(len(states), dtype=np.int64)
+    i = integration
+    K.advance(args.numbers, args.table, args.pulses, args.events, states, modes, periods, i.rtol, i.atol,
+              i.max_steps, i.chatter_velocity, status)
+    return int(status.max())

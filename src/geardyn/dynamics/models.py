@@ -43,6 +43,7 @@ from geardyn.dynamics.codes import (
     PulseTime,
     StartState,
 )
+from geardyn.dynamics.layout import M_BACKLASH, model_numbers
 from geardyn.dynamics.tables import PhaseTable, tabulate
 from geardyn.parameters.calibration import DEFAULT_STIFFNESS
 from geardyn.parameters.dimensionless import SI_RANGES, DimensionlessParameters, scales
@@ -283,12 +284,12 @@ class KernelArguments:
 
     @property
     def backlash(self) -> float:
-        return self.numbers[5]
+        return self.numbers[M_BACKLASH]
 
 
 def _arguments(kind: ModelKind, p: DimensionlessParameters, restitution: float, hysteresis: float,
                law: BoundaryLaw, table: PhaseTable, rows: np.ndarray) -> KernelArguments:
-    numbers = (int(kind), p.load, p.omega, p.damping, p.error, p.backlash, restitution, hysteresis, int(law))
+    numbers = model_numbers(kind, p.load, p.omega, p.damping, p.error, p.backlash, restitution, hysteresis, law)
     return KernelArguments(numbers, (table.breaks, table.first, table.coef, table.length), rows,
                            time_events(table, rows))
 

@@ -7,45 +7,16 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from geardyn.dynamics import _kernels as K
+from geardyn.dynamics import layout as L
 from geardyn.dynamics.codes import Contact, ImpactKind, Status
+from geardyn.dynamics.integration import Integration
 from geardyn.dynamics.kernel_run import exponents as lyapunov_exponents
 from geardyn.dynamics.kernel_run import run_kernel
 from geardyn.dynamics.models import ImpactFreeModel, ImpactModel
 from geardyn.parameters.dimensionless import DimensionlessParameters
 from geardyn.physics.errors import InvalidParameter, check_count
-from geardyn.physics.ranges import RELATIVE_TOLERANCE, Range
 
 Model = ImpactFreeModel | ImpactModel
-
-
-#: Ranges of the kernel's tolerances (dimensionless, x and v are of order 1 to 100): rtol
-#: as every integrator's, atol from double precision at x ~ 1 up; a chatter velocity
-#: above 1e-2 would end rebounds that are still real flights.
-TOLERANCES = {"rtol": RELATIVE_TOLERANCE, "atol": Range(1e-16, 1e-2), "chatter_velocity": Range(1e-15, 1e-2)}
-
-
-@dataclass(frozen=True)
-class Integration:
-    """Numerical settings of the kernel: tolerances, step budget, samples per period,
-    the chatter velocity below which a rebound ends in contact (the three in their
-    ``TOLERANCES`` ranges), the impact-log size, and ``fixed_steps`` > 0 for classical RK4
-    with that many steps per mesh period (no error control; for convergence studies)."""
-
-    rtol: float = 1e-10
-    atol: float = 1e-12
-    max_steps: int = 20_000_000
-    samples_per_period: int = 64
-    chatter_velocity: float = 1e-9
-    log_capacity: int = 100_000
-    fixed_steps: int = 0
-
-    def __post_init__(self) -> None:
-        for name, allowed in TOLERANCES.items():
-            allowed.check(name, getattr(self, name))
-        for name, low, high in (("max_steps", 1, 10**10), ("samples_per_period", 0, 10**4),
-                                ("log_capacity", 0, 10**7), ("fixed_steps", 0, 10**6)):
-            check_count(name, getattr(self, name), low, high)
 
 
 @dataclass(frozen=True)
@@ -127,8 +98,8 @@ def simulate(model: Model, params: DimensionlessParameters, periods: int = 100, 
         model=model.name, params=params, transient=transient, periods=periods,
         time=run.time, x=run.y[:, 0], v=run.y[:, 1], contact=run.mode, pairs=pairs, force=run.force,
         poincare=run.poincare, poincare_contact=run.poincare_mode, impacts=impacts, status=Status(run.status),
-        counts={"steps": int(counts[K.C_STEPS]), "rejected": int(counts[K.C_REJECTED]),
-                "impacts_logged": len(log), "impacts": int(counts[K.C_LOG]),
-                "max_consecutive_boundary_impacts": int(counts[K.C_MAX_RUN]),
-                "chatter_sticks": int(counts[K.C_STICKS]), "evaluations": int(counts[K.C_EVALS])},
+        counts={"steps": int(counts[L.C_STEPS]), "rejected": int(counts[L.C_REJECTED]),
+                "impacts_logged": len(log), "impacts": int(counts[L.C_LOG]),
+                "max_consecutive_boundary_impacts": int(counts[L.C_MAX_RUN]),
+                "chatter_sticks": int(counts[L.C_STICKS]), "evaluations": int(counts[L.C_EVALS])},
         options={"integration": integration, "kinds": tuple(k.label for k in ImpactKind)}, exponents=exponents)

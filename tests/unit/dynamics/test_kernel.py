@@ -43,7 +43,8 @@ from geardyn.dynamics.models import (
 )
 from geardyn.dynamics.reference import reference_poincare
 from geardyn.dynamics.codes import BoundaryLaw, Contact, ImpactKind, Status
-from geardyn.dynamics.simulate import TOLERANCES, Integration, simulate
+from geardyn.dynamics.integration import TOLERANCES
+from geardyn.dynamics.simulate import Integration, simulate
 from geardyn.parameters.dimensionless import RANGES, DimensionlessParameters
 from geardyn.physics.errors import InvalidParameter
 

@@ -617,10 +617,12 @@ def _saltation(p11, p21, p12, p22, r, c):
 
 
 @kernel_inline
-def _qr(p11, p21, p12, p22, r11, singular):
+def qr(p11, p21, p12, p22, r11, singular):
     """P = Q R at a period end, Gram-Schmidt on the first column and R22 = det / R11 (exact
     in 2-D): (ln R11, ln |R22| (-inf when a stick made P singular: after it the columns are
-    parallel up to round-off), Q) with R11 = ``r11`` = |first column| > 0."""
+    parallel up to round-off), Q) with R11 = ``r11`` = |first column| > 0. Called from
+    Python by :func:`geardyn.dynamics.kernel_run.monodromy`, so that the map's Jacobian is
+    rebuilt with this QR."""
     det = p11 * p22 - p12 * p21
     q1x, q1y = p11 / r11, p21 / r11
     log_r22 = math.log(abs(det) / r11) if det != 0.0 and not singular else -math.inf
@@ -829,7 +831,7 @@ def integrate(model, table, pulses, events, state, run, out, work):
                 status = DIVERGED
                 break
             growth[done, 2], growth[done, 3], growth[done, 4], growth[done, 5] = p11, p21, p12, p22
-            growth[done, 0], growth[done, 1], p11, p21, p12, p22 = _qr(p11, p21, p12, p22, r11, singular)
+            growth[done, 0], growth[done, 1], p11, p21, p12, p22 = qr(p11, p21, p12, p22, r11, singular)
             singular = False
             done += 1
     return status, n_samples, done

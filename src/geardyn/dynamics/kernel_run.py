@@ -59,15 +59,13 @@ def monodromy(tangents: np.ndarray) -> np.ndarray:
     """The Jacobian (2, 2) of the map over a run's sampled periods (saltation matrices at
     every impact included) from its ``tangents``: period k started from the Q of the QR of
     period k - 1 (the identity for the first), P_k = M_k Q_(k-1), so that M_k = P_k Q_(k-1)^T
-    and the product is M_n ... M_1. Q is formed as the kernel forms it (Gram-Schmidt on the
-    first column, the second turned by the sign of det P)."""
+    and the product is M_n ... M_1, with Q the kernel's own (:func:`geardyn.dynamics._kernels.qr`)."""
     m, q = np.eye(2), np.eye(2)
     for p11, p21, p12, p22 in tangents:
         p = np.array([[p11, p12], [p21, p22]])
         m = p @ q.T @ m
-        r11, det = math.hypot(p11, p21), p11 * p22 - p12 * p21
-        sgn = 1.0 if det >= 0.0 else -1.0
-        q = np.array([[p11 / r11, -sgn * p21 / r11], [p21 / r11, sgn * p11 / r11]])
+        _, _, q11, q21, q12, q22 = K.qr(p11, p21, p12, p22, math.hypot(p11, p21), False)
+        q = np.array([[q11, q12], [q21, q22]])
     return m
 
 

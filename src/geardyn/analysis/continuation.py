@@ -1,5 +1,5 @@
 """Pseudo-arclength continuation of periodic orbits in one parameter, with their bifurcations
-located and the period-doubling cascade followed (issue 13).
+located and the period-doubling cascade followed.
 
 A k-periodic orbit solves G(x, p) = P^k(x; p) - x = 0 for a stroboscopic map
 (:class:`~geardyn.analysis.orbits.StroboscopicMap`). Along the branch u = (x, v, p) each

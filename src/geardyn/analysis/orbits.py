@@ -1,5 +1,5 @@
 """Periodic orbits by Newton shooting on a stroboscopic map, with their Floquet multipliers
-(issue 13; the paper reads periods off Poincare sections, 4.3-4.8).
+(the paper reads periods off Poincare sections, 4.3-4.8).
 
 A k-periodic orbit is a fixed point of P^k, the map of the state (x, x') over k forcing
 periods. The numerics here work on any such map that returns its image and its Jacobian

@@ -1,4 +1,4 @@
-"""Frequency response (issue 14): the response statistics of a sweep over omega followed
+"""Frequency response: the response statistics of a sweep over omega followed
 up and down (each value seeded with the previous value's attractor,
 :func:`~geardyn.analysis.sweep.sweep` with ``continuation``), its jumps, and the ranges
 where the two directions settle on different attractors (hysteresis).

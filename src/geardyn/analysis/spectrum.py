@@ -1,4 +1,4 @@
-"""The spectrum of a steady response (issue 14): the one-sided amplitude spectrum of the
+"""The spectrum of a steady response: the one-sided amplitude spectrum of the
 dynamic transmission error over the sampled periods, with a periodic (DFT-even) Hann
 window, in orders of the mesh frequency.
 

@@ -319,7 +319,7 @@ class ImpactModel:
     (``impact_stiffness``, reading 17), the boundary law, the restitution of the boundary
     impacts (None: the parameters' restitution, which the switching pulses use), the
     hysteresis law of the impact force, the damping rule and whether damping acts in the
-    backlash. The defaults are the reading that the two-stage protocol of issue 23 chose
+    backlash. The defaults are the reading that the two-stage readings protocol chose
     (docs/model.md 9): K the impacting pair's own stiffness, the printed boundary table
     (``paper``), boundary restitution 0.9, the shared damping, no damping in the backlash
     (and, in the excitation, the square-wave stiffness)."""

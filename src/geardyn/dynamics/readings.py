@@ -141,14 +141,14 @@ class Reading:
 #: The readings both models share (stage 1 of the readings study, docs/model.md 9).
 SHARED = ("damping_in_backlash", "stiffness", "friction")
 
-#: The readings docs/model.md 7.3 argues for, the defaults until the study of issue 12 chose
+#: The readings docs/model.md 7.3 argues for, the defaults until the first readings study chose
 #: others (section 9): the force law and the shared damping, with K the mesh stiffness, the
 #: calibrated boundary restitution, damping in the backlash and the potential-energy
 #: stiffness; kept to compare with earlier results, and the reading the kernel's tests of
 #: entries and rebounds are written on.
 ARGUED = Reading(impact_stiffness="mesh", boundary_law=BoundaryLaw.FORCE, boundary_restitution=None,
                  damping_rule=DampingRule.SHARED, damping_in_backlash=True, stiffness="tvms")
-#: The defaults from issue 12 to issue 23 (the first readings study's choice): the rebound law
+#: The first readings study's choice, the defaults until the two-stage study: the rebound law
 #: and the per-pair damping, otherwise as ``ARGUED``; the numerics tests that were measured on
 #: them keep them.
 ISSUE12 = dataclasses.replace(ARGUED, boundary_law=BoundaryLaw.REBOUND, damping_rule=DampingRule.PER_PAIR)

@@ -133,7 +133,7 @@ def poincare_history_figure(tr: "Trajectory", steady: int | None = None):
 
 def spectrum_figure(orders: np.ndarray, amplitude: np.ndarray, unit: str, mesh_hz: float | None = None,
                     max_order: float = 6.0):
-    """The amplitude spectrum of the DTE (issue 14) up to ``max_order`` mesh orders, on a
+    """The amplitude spectrum of the DTE up to ``max_order`` mesh orders, on a
     log scale, the mesh harmonics marked; with ``mesh_hz`` (the mesh frequency, Hz) the
     axis is in Hz."""
     fig, ax = new_figure(1, 1, width=7.5, height=3.8)

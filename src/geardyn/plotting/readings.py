@@ -1,5 +1,5 @@
 """The readings study as a picture: the share of each group's numbers within tolerance
-for every reading (issue 12)."""
+for every reading."""
 
 from __future__ import annotations
 

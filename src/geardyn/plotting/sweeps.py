@@ -85,7 +85,7 @@ BIFURCATION_MARKERS = {"period-doubling": ("o", "C3"), "fold": ("s", "C2"), "gra
 
 
 def branches_figure(branches: list, vary: str, model: str, sweep=None, rpm_per_omega: float | None = None):
-    """Continued branches (issue 13): the orbits' x on the section against the parameter,
+    """Continued branches: the orbits' x on the section against the parameter,
     stable parts solid, unstable dashed, one colour per period, the located bifurcations
     marked; over the brute-force bifurcation diagram ``sweep`` (a SweepResult) when given;
     with ``rpm_per_omega`` branches over omega drawn against the pinion speed (r/min)."""
@@ -118,7 +118,7 @@ def branches_figure(branches: list, vary: str, model: str, sweep=None, rpm_per_o
 
 def response_figure(curves: list[dict], axis_label: str, amplitude_label: str, hysteresis: list[tuple[float, float]],
                     model: str):
-    """A frequency response (issue 14): the RMS of the dynamic transmission error (top) and
+    """A frequency response: the RMS of the dynamic transmission error (top) and
     the dynamic factor (bottom) against the swept value, one curve per direction
     (``curves``: direction, values, rms, dynamic factor, jumps on the same axis), the
     jumps marked by arrows and the ranges where the directions differ shaded."""

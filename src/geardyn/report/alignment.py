@@ -1,4 +1,4 @@
-"""The strict comparison of the paper's transitions (Tables 7-10) with ours (issue 12).
+"""The strict comparison of the paper's transitions (Tables 7-10) with ours.
 
 Each paper row is read as (value, system, the kinds of our transitions that can stand for
 it, and the periods before and after where the text names them). The paper's rows and our

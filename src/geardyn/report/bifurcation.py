@@ -31,7 +31,7 @@ STUDIES = {
     "table9": ("4.7", "damping", (0.0, 1.0), {"load": 0.08, "damping": 0.5, "error": 0.2, "omega": 1.2}),
     "table10": ("4.8", "error", (0.0, 0.4), {"load": 0.1, "damping": 0.5, "error": 0.2, "omega": 1.2}),
 }
-#: The relative deviation from the paper's critical value judged within tolerance (issue 12's goal: 5 %),
+#: The relative deviation from the paper's critical value judged within tolerance (the readings study's goal: 5 %),
 #: and the width to which each matched transition is located (in the swept parameter).
 TOLERANCE, REFINE = 0.05, 1e-4
 

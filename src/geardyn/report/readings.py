@@ -1,4 +1,4 @@
-"""The readings study (issues 12 and 23): every reading of a declared grid scored on every
+"""The readings study: every reading of a declared grid scored on every
 result of the paper, and the default reading chosen by a stated protocol in two stages.
 
 Stage 1 chooses the readings both models share (``readings.SHARED``: damping in the
@@ -57,7 +57,7 @@ GROUPS = IMPACT_GROUPS + DYNAMIC_GROUPS
 STAGE1_SELECTION = ("Cases 1-4", "back contact", ("Table 7", "Table 8", "Table 8 period"))
 SELECTION = ("Cases 1-4", "back contact", "Table 9", "Table 2")
 PREDICTIONS = ("Table 7", "Table 8", "Table 10", "4.4", "4.7", "Tables 3-5")
-#: Issue 12's goal: every Cases 1-4 motion right and this share of Tables 7-10 within 5 %.
+#: The study's goal: every Cases 1-4 motion right and this share of Tables 7-10 within 5 %.
 GOAL_SHARE = 0.7
 TRANSITION_TABLES = ("Table 7", "Table 8", "Table 9", "Table 10")
 
@@ -65,8 +65,8 @@ TRANSITION_TABLES = ("Table 7", "Table 8", "Table 9", "Table 10")
 STAGE1 = {"damping_in_backlash": (True, False), "stiffness": ("tvms", "square"), "friction": (True, False)}
 #: Stage 2 on stage 1's choice: the full factorial of the four impact readings that change the
 #: most (K with its calibration, the boundary law, the boundary restitution, the damping rule),
-#: then one change at a time on the combination issue 23 measured (``MEASURED``: K pair, the
-#: paper's law, uniform damping) and on the impact readings of the defaults before issue 23
+#: then one change at a time on the combination measured before the study (``MEASURED``: K pair, the
+#: paper's law, uniform damping) and on the impact readings of the defaults before it
 #: (``BEFORE``). The grid does not depend on the default: the default is what it chooses.
 CORE = {"impact_stiffness": ("mesh", "pair"), "boundary_law": ("force", "paper", "rebound", "absorb"),
         "boundary_restitution": (None, 0.9, 1.0), "damping_rule": ("shared", "per-pair", "uniform")}
@@ -277,7 +277,7 @@ def transition_share(record: dict) -> float:
 
 
 def meets_goal(record: dict) -> bool:
-    """Issue 12's goal: all Cases 1-4 motions right and at least ``GOAL_SHARE`` of Tables 7-10."""
+    """The study's goal: all Cases 1-4 motions right and at least ``GOAL_SHARE`` of Tables 7-10."""
     right, claims = record["scores"]["Cases 1-4"]
     return record["stage"] == 2 and right == claims and transition_share(record) >= GOAL_SHARE
 
@@ -337,17 +337,17 @@ def readings_section(records: list[dict], quick: bool) -> Section:
             + ("the default, which the other sections of this report use" if not chosen["changes"] else
                "not the default that the other sections of this report use: the protocol would change it")
             + f"; {_scores_text(chosen, SELECTION)}). Its predictions: {_scores_text(chosen, PREDICTIONS)}; "
-            f"{100 * transition_share(chosen):.0f} % of the Tables 7-10 transitions within 5 %. Issue 12's goal (all "
+            f"{100 * transition_share(chosen):.0f} % of the Tables 7-10 transitions within 5 %. The study's goal (all "
             f"Cases 1-4 motions right for both models and at least {100 * GOAL_SHARE:.0f} % of the Tables 7-10 "
             f"transitions within 5 %) is met by {len(met)} reading(s)"
             + ("." if met else f"; the best found ({best['label']}) has {best['scores']['Cases 1-4'][0]} of "
                                f"{best['scores']['Cases 1-4'][1]} case motions right and "
                                f"{100 * transition_share(best):.0f} % of the transitions."))
-    checks = [Check("A reading of the grid meets issue 12's goal", bool(met),
+    checks = [Check("A reading of the grid meets the study's goal", bool(met),
                     "; ".join(r["label"] for r in met) or "none", claim=False)]
     figure = Figure("Stage 2: share of each group's numbers within tolerance (claims confirmed for Cases 1-4), every "
                     "reading in the protocol's order", png_bytes(_figure(records)))
-    return Section("readings", "The readings study (issues 12 and 23)", text, checks=checks, figures=[figure],
+    return Section("readings", "The readings study", text, checks=checks, figures=[figure],
                    tables=tables)
 
 

@@ -15,6 +15,7 @@ two chains), to show jumps and coexisting attractors; a chain runs as one task.
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import math
 import os
@@ -225,14 +226,25 @@ def _end_with_parent() -> None:
     threading.Thread(target=watch, name="geardyn-parent-watch", daemon=True).start()
 
 
-def open_executor(executor):
-    """(pool or None, whether we own it) for None / an int / an Executor: the executor of
-    the sweeps, the maps and the readings study; an int > 1 starts that many local worker
-    processes that end with their parent."""
+@contextlib.contextmanager
+def pool_of(executor):
+    """The pool of None / an int / an Executor for the duration of a ``with`` block: the
+    executor of the sweeps, the maps and the readings study. An int > 1 starts that many
+    local worker processes that end with their parent, shut down (pending work cancelled)
+    when the block ends; 1 or None is this process (None); a given Executor is the caller's
+    and stays open."""
     if executor is None or isinstance(executor, Executor):
-        return executor, False
+        yield executor
+        return
     check_count("workers", executor, 1, MAX_WORKERS)
-    return (ProcessPoolExecutor(executor, initializer=_end_with_parent) if executor > 1 else None), True
+    if executor == 1:
+        yield None
+        return
+    pool = ProcessPoolExecutor(executor, initializer=_end_with_parent)
+    try:
+        yield pool
+    finally:
+        pool.shutdown(cancel_futures=True)
 
 
 def sweep(model: Model, base: DimensionlessParameters, vary: str, values: Sequence[float], transient: int = 300,
@@ -254,14 +266,13 @@ def sweep(model: Model, base: DimensionlessParameters, vary: str, values: Sequen
     _validate(model, base, {vary: values}, transient, samples, x0, chains=2 if continuation == "both" else 1)
     if continuation not in (None, "up", "down", "both"):
         raise InvalidParameter("continuation", f"must be up, down or both, got {continuation!r}")
-    pool, own = open_executor(executor)
     common = (transient, samples, lyapunov, integration)
     if continuation is None:
         directions = {"fixed": [values[i:i + chunk_size] for i in range(0, values.size, chunk_size)]}
     else:
         order = {"up": np.sort(values), "down": np.sort(values)[::-1]}
         directions = {d: [order[d]] for d in (("up", "down") if continuation == "both" else (continuation,))}
-    try:
+    with pool_of(executor) as pool:
         tasks = [([{vary: float(v)} for v in part], continuation is not None)
                  for parts in directions.values() for part in parts]
         chunks = None
@@ -278,9 +289,6 @@ def sweep(model: Model, base: DimensionlessParameters, vary: str, values: Sequen
                 vary=vary, values=np.concatenate(parts), direction=direction,
                 **{name: _column(flat, name) for name in ROW_FIELDS}))
         return results
-    finally:
-        if own and pool is not None:
-            pool.shutdown()
 
 
 @dataclass(frozen=True)
@@ -319,15 +327,11 @@ def parameter_map(model: Model, base: DimensionlessParameters, first: tuple[str,
     if n1 == n2:
         raise InvalidParameter("vary", f"give two different parameters, got {n1!r} twice")
     _validate(model, base, {n1: v1, n2: v2}, transient, samples, x0)
-    pool, own = open_executor(executor)
     points = [{n1: a, n2: b} for a in v1 for b in v2]
     tasks = [(points[i:i + chunk_size], False) for i in range(0, len(points), chunk_size)]
-    try:
+    with pool_of(executor) as pool:
         flat = [r for rows in _run(tasks, model, base, x0, (transient, samples, lyapunov, integration), pool, progress)
                 for r in rows]
-    finally:
-        if own and pool is not None:
-            pool.shutdown()
     shape = (v1.size, v2.size)
     return MapResult(axes=((n1, v1), (n2, v2)), **{name: _column(flat, name, shape) for name in MAP_FIELDS})
 

@@ -32,7 +32,7 @@ from pathlib import Path
 
 import numpy as np
 
-from geardyn.analysis.sweep import open_executor, run_tasks
+from geardyn.analysis.sweep import pool_of, run_tasks
 from geardyn.dynamics.readings import SHARED, Reading
 from geardyn.dynamics.steady_state import CONSECUTIVE
 from geardyn.io.datasets import readings_dataset, write_dataset
@@ -229,8 +229,7 @@ def study(quick: bool = False, executor=2, store: str | Path | None = None,
             progress(len(done), total[0])
         run_tasks(pool, dynamic_scores, {t: (*t, quick) for t in tasks if t not in done}, finish)
 
-    pool, own = open_executor(executor)
-    try:
+    with pool_of(executor) as pool:
         run(tasks_of(first, ("impact-free",)), pool)
         records = [_record(pair, r, 1, done, ("impact-free",)) for r in first]
         shared = Reading(**{name: choose_stage1(records)["reading"][name] for name in SHARED})
@@ -238,9 +237,6 @@ def study(quick: bool = False, executor=2, store: str | Path | None = None,
         extra = tasks_of(second)
         total[0] = len(done) + len([t for t in extra if t not in done])
         run(extra, pool)
-    finally:
-        if own and pool is not None:
-            pool.shutdown(cancel_futures=True)
     return records + [_record(pair, r, 2, done, tuple(SYSTEMS)) for r in second]
 
 

@@ -24,7 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from geardyn.analysis.sweep import open_executor, sweep, transitions
+from geardyn.analysis.sweep import pool_of, sweep, transitions
 from geardyn.dynamics.readings import Reading
 from geardyn.parameters.published import published
 from geardyn.physics.gear import GearPair
@@ -155,12 +155,8 @@ def table7_map_section(pair: GearPair, quick: bool, reading: Reading, workers) -
     other = dataclasses.replace(reading, damping_in_backlash=not reading.damping_in_backlash)
     placements = {f"{placement_label(reading)} (the reading's)": reading,
                   f"{placement_label(other)} (the other)": other}
-    pool, own = open_executor(workers)
-    try:
+    with pool_of(workers) as pool:
         maps = {name: placement_map(pair, r, dampings, num, transient, samples, pool) for name, r in placements.items()}
-    finally:
-        if own and pool is not None:
-            pool.shutdown()
 
     rows, finding, counts = [], [], []
     for name, m in maps.items():

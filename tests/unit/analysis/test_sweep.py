@@ -359,16 +359,23 @@ def test_tasks_go_to_the_executor_and_progress_counts_every_value(serial):
 
 
 def test_local_workers_are_a_process_pool_that_ends_with_its_parent():
-    pool, own = sweep_module.open_executor(2)
-    try:
-        assert isinstance(pool, concurrent.futures.ProcessPoolExecutor) and own
+    with sweep_module.pool_of(2) as pool:
+        assert isinstance(pool, concurrent.futures.ProcessPoolExecutor)
         assert pool._initializer is sweep_module._end_with_parent
-    finally:
-        pool.shutdown()
-    assert sweep_module.open_executor(1) == (None, True)
-    assert sweep_module.open_executor(None) == (None, False)
+        assert pool.submit(abs, -3).result() == 3
+    with pytest.raises(RuntimeError):                   # shut down when the block ends
+        pool.submit(abs, -3)
+    for executor in (1, None):
+        with sweep_module.pool_of(executor) as pool:
+            assert pool is None
+    given = concurrent.futures.ThreadPoolExecutor(1)
+    with sweep_module.pool_of(given) as pool:
+        assert pool is given
+    assert given.submit(abs, -4).result() == 4          # the caller's executor stays open
+    given.shutdown()
     with pytest.raises(InvalidParameter) as info:
-        sweep_module.open_executor(sweep_module.MAX_WORKERS + 1)
+        with sweep_module.pool_of(sweep_module.MAX_WORKERS + 1):
+            pass
     assert info.value.field == "workers"
 
 

@@ -70,7 +70,7 @@ class IntervalMap(Protocol):
 
 
 @dataclass(frozen=True)
-class GearMap:
+class MeshPeriodMap:
     """One mesh period of a gear model as an :class:`IntervalMap` (the contact mode of a
     state at a period start follows from its x; the models are periodic with the mesh
     period, so every period restarts at tau = 0)."""
@@ -117,7 +117,7 @@ def _benettin(model: Model, params: DimensionlessParameters, periods: int, trans
     ``transient`` periods, and the worst kernel status."""
     periods = check_count("periods", periods, 1)
     transient = check_count("transient", transient, 0)
-    gear = GearMap(model, params, integration)
+    gear = MeshPeriodMap(model, params, integration)
     state = np.array([check_state(x0)], dtype=float)
     worst = gear.advance(state, transient) if transient else 0
     logs, status = benettin(gear, state[0], periods, separation)

@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from geardyn.analysis.lyapunov import GearMap, benettin
+from geardyn.analysis.lyapunov import MeshPeriodMap, benettin
 from geardyn.dynamics.models import ImpactFreeModel, MeshExcitation
 from geardyn.dynamics.reference_systems import LorenzMap
 from geardyn.dynamics.simulate import Integration
@@ -41,11 +41,11 @@ def test_lorenz_below_the_onset_of_chaos_is_not_chaotic():
 
 
 def test_gear_map_is_an_interval_map():
-    """GearMap advances by one mesh period: for the damped linear oscillator (teeth
+    """MeshPeriodMap advances by one mesh period: for the damped linear oscillator (teeth
     always in contact) the per-period growth is exp(-xi/2 T), so the mean log is -xi T/2."""
     model = ImpactFreeModel(MeshExcitation(stiffness="square", stiffness_ratio=1.0, friction=False))
     params = DimensionlessParameters(load=5.0, omega=0.8, damping=0.2, error=0.1)
-    gear = GearMap(model, params, Integration())
+    gear = MeshPeriodMap(model, params, Integration())
     state = np.array([[6.0, 0.0]])
     assert gear.advance(state, 20) == 0
     logs, status = benettin(gear, state[0], 100)

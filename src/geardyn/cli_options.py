@@ -10,8 +10,8 @@ import dataclasses
 import enum
 import functools
 import inspect
+import typing
 from collections.abc import Iterable
-from dataclasses import dataclass
 from typing import Annotated
 
 import typer
@@ -28,10 +28,8 @@ from geardyn.dynamics.models import (
     ImpactFreeModel,
     ImpactModel,
     MeshExcitation,
-    StiffnessModel,
 )
 from geardyn.dynamics.simulate import Model, check_state
-from geardyn.physics.contact import ContactStiffness, HysteresisLaw
 from geardyn.physics.errors import InvalidParameter
 from geardyn.physics.gear import GearPair
 
@@ -60,36 +58,6 @@ PulseTimeChoice = coded_choices(PulseTime)
 StartStateChoice = coded_choices(StartState)
 
 IMPACT_ONLY_HELP = "impact model only"
-
-StiffnessOpt = Annotated[StiffnessModel | None, typer.Option(
-    "--stiffness", help="mesh stiffness: tvms (the pair's potential-energy stiffness), square (the default) or harmonic")]
-StiffnessRatioOpt = Annotated[float | None, typer.Option(
-    "--stiffness-ratio", help="double/single (square) or max/min (harmonic) stiffness ratio (default: 1.7)")]
-FrictionOpt = Annotated[bool | None, typer.Option(
-    "--friction/--no-friction", help="friction factors of the mesh forces, both models (default: on)")]
-SwitchingOpt = Annotated[bool | None, typer.Option(
-    "--switching/--no-switching", help=f"tooth switching impact pulses (default: on); {IMPACT_ONLY_HELP}")]
-PulseTimeOpt = Annotated[PulseTimeChoice | None, typer.Option(
-    "--pulse-time", help="time base of the switching pulses' width: reference (the reference operating point, "
-                         f"the default) or model (the model's own time scale); {IMPACT_ONLY_HELP}")]
-BoundaryLawOpt = Annotated[BoundaryLawChoice | None, typer.Option(
-    "--boundary-law", help=f"what happens at x = +-D reached from the backlash (default: paper); {IMPACT_ONLY_HELP}")]
-BoundaryRestitutionOpt = Annotated[float | None, typer.Option(
-    "--boundary-restitution", help="restitution of the boundary impacts in (0, 1] (default: 0.9); "
-                                   f"{IMPACT_ONLY_HELP}")]
-DampingRuleOpt = Annotated[DampingRuleChoice | None, typer.Option(
-    "--damping-rule", help=f"damping term of the impact model (default: shared); {IMPACT_ONLY_HELP}")]
-DampingInBacklashOpt = Annotated[bool | None, typer.Option(
-    "--damping-in-backlash/--no-damping-in-backlash", help="damping xi x' also in the backlash, both models (default: off, "
-                                                           "only while the teeth touch)")]
-LawOpt = Annotated[HysteresisLaw | None, typer.Option(
-    "--law", help="hysteresis damping law of the impact forces (default: lankarani-nikravesh; the default "
-                  f"restitution is calibrated for it); simulate, bifurcation, map: {IMPACT_ONLY_HELP}")]
-ImpactStiffnessChoice = choices("ImpactStiffnessChoice", (ContactStiffness.MESH.value, ContactStiffness.PAIR.value))
-ImpactStiffnessOpt = Annotated[ImpactStiffnessChoice | None, typer.Option(
-    "--impact-stiffness", help="contact coefficient K of the switching impacts: mesh (the mesh stiffness) or pair "
-                               "(the switching pair's own stiffness, the default); the default restitution is "
-                               f"calibrated with it; {IMPACT_ONLY_HELP}")]
 StartStateOpt = Annotated[StartStateChoice | None, typer.Option(
     "--start-state", help="initial state: rest (x = 0, v = 0 in the backlash, the default) or contact (static "
                           "tooth surface contact, taken at each value of a sweep); not with --x0")]
@@ -97,11 +65,55 @@ X0Opt = Annotated[tuple[float, float] | None, typer.Option(
     "--x0", help="initial displacement and velocity (instead of --start-state)")]
 RtolOpt = Annotated[float, typer.Option("--rtol", help="relative tolerance of the integrator (atol: rtol / 100)")]
 
+
+
+def _option_fields(model) -> dict[str, dataclasses.Field]:
+    """The model options of a model class or of the excitation (fields with a help text),
+    by the name of the command's argument."""
+    return {(f.metadata["flag"] or f.name): f for f in dataclasses.fields(model) if "help" in f.metadata}
+
+
+#: The options that shape the mesh excitation, those both models take and those of the
+#: impact model alone (by the name of the command's argument; ``law`` is the model's
+#: ``hysteresis``), read from the fields of the models: each is declared there once.
+EXCITATION = tuple(_option_fields(MeshExcitation))
+BOTH_MODELS = tuple(name for name in _option_fields(ImpactFreeModel) if name in _option_fields(ImpactModel))
+IMPACT_ONLY = tuple(name for name in _option_fields(ImpactModel) if name not in BOTH_MODELS)
+_FIELDS = {**_option_fields(MeshExcitation), **_option_fields(ImpactModel)}
+_HINTS = {**typing.get_type_hints(MeshExcitation), **typing.get_type_hints(ImpactModel)}
+
+
+def _shown(value) -> str:
+    """A default as the command line writes it."""
+    if isinstance(value, bool):
+        return "on" if value else "off"
+    if isinstance(value, Coded):
+        return value.label
+    return str(value.value) if isinstance(value, enum.Enum) else f"{value:g}"
+
+
+def _annotation(name: str, dynamic: bool = True):
+    """The typer annotation of the model option ``name`` (default None: not given), on a
+    dynamic command (where an option of the impact model alone says so) or not."""
+    f = _FIELDS[name]
+    kind = _HINTS[f.name]
+    kind = next((k for k in typing.get_args(kind) if k is not type(None)), kind)
+    flag = "--" + name.replace("_", "-")
+    text = f"{f.metadata['help']} (default: {_shown(f.default)})" + ("" if name not in IMPACT_ONLY or not dynamic
+                                                                      else f"; {IMPACT_ONLY_HELP}")
+    if kind is bool:
+        return Annotated[bool | None, typer.Option(f"{flag}/--no-{flag[2:]}", help=text)]
+    if isinstance(kind, type) and issubclass(kind, Coded):
+        kind = coded_choices(kind)
+    elif f.metadata["choices"] is not None:
+        kind = choices(f"{kind.__name__}Choice", [c.value for c in f.metadata["choices"]])
+    return Annotated[kind | None, typer.Option(flag, help=text)]
+
+
 #: The model options, by the name of the command's argument (the fields of :class:`ModelOptions`).
-MODEL_OPTIONS = {"stiffness": StiffnessOpt, "stiffness_ratio": StiffnessRatioOpt, "friction": FrictionOpt,
-                 "switching": SwitchingOpt, "pulse_time": PulseTimeOpt, "impact_stiffness": ImpactStiffnessOpt,
-                 "boundary_law": BoundaryLawOpt, "boundary_restitution": BoundaryRestitutionOpt,
-                 "damping_rule": DampingRuleOpt, "damping_in_backlash": DampingInBacklashOpt, "law": LawOpt}
+MODEL_OPTIONS = {name: _annotation(name) for name in _FIELDS}
+#: The hysteresis law of the commands without a dynamic model (impact, switching).
+LawOpt = _annotation("law", dynamic=False)
 
 
 def shared_options(options: dict):
@@ -144,38 +156,23 @@ def typed_options(options: dict):
     return decorate
 
 
-#: The options that shape the mesh excitation, and those of the impact model alone (by the
-#: name of the command's argument; ``law`` is the model's ``hysteresis``).
-EXCITATION = ("stiffness", "stiffness_ratio", "friction")
-BOTH_MODELS = ("damping_in_backlash",)
-IMPACT_ONLY = ("switching", "pulse_time", "impact_stiffness", "boundary_law", "boundary_restitution",
-               "damping_rule", "law")
-
-
-@dataclass(frozen=True)
-class ModelOptions:
+class _Given:
     """The model options of a dynamic command as given; None: not given (the model's
     default). Choices are kept as their labels."""
 
-    stiffness: str | None = None
-    stiffness_ratio: float | None = None
-    friction: bool | None = None
-    switching: bool | None = None
-    pulse_time: str | None = None
-    impact_stiffness: str | None = None
-    boundary_law: str | None = None
-    boundary_restitution: float | None = None
-    damping_rule: str | None = None
-    damping_in_backlash: bool | None = None
-    law: str | None = None
-
     @classmethod
-    def of(cls, arguments: dict) -> ModelOptions:
+    def of(cls, arguments: dict) -> _Given:
         """The options among a command's shared option values ``arguments`` (name -> value)."""
         return cls(**{f.name: _label(arguments[f.name]) for f in dataclasses.fields(cls)})
 
     def given(self) -> dict:
         return {name: value for name, value in dataclasses.asdict(self).items() if value is not None}
+
+
+#: The model options of a dynamic command as given (a frozen dataclass, a field of each).
+ModelOptions = dataclasses.make_dataclass("ModelOptions", [(name, object, None) for name in MODEL_OPTIONS],
+                                          bases=(_Given,), frozen=True)
+ModelOptions.__module__, ModelOptions.__doc__ = __name__, _Given.__doc__
 
 
 def _label(value):

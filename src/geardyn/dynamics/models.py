@@ -67,6 +67,19 @@ class StiffnessModel(str, enum.Enum):
     HARMONIC = "harmonic"  # 1 + a cos(2 pi (phase - centre of the double zone))
 
 
+def option(default, help: str, flag: str | None = None, choices: tuple | None = None):
+    """A model field that is a model option: every dynamic command takes it (as ``--flag``,
+    by default the field's name with dashes; an enum limited to ``choices``), every result
+    file records it, and its ``help`` is the one description of it (the command line adds
+    the default, taken from ``default``)."""
+    return field(default=default, metadata={"help": help, "flag": flag or None, "choices": choices})
+
+
+def damping_in_backlash():
+    """The option both models take: whether xi x' also acts in the backlash (reading 16)."""
+    return option(False, "damping xi x' also in the backlash, both models; off: only while the teeth touch")
+
+
 @dataclass(frozen=True)
 class MeshExcitation:
     """The gear pair's periodic excitation in dimensionless form.
@@ -79,10 +92,11 @@ class MeshExcitation:
     """
 
     pair: GearPair = field(default_factory=table1_pair)
-    stiffness: StiffnessModel = StiffnessModel.SQUARE
-    stiffness_ratio: float = 1.7
+    stiffness: StiffnessModel = option(StiffnessModel.SQUARE, "mesh stiffness: tvms (the pair's potential-energy "
+                                                              "stiffness), square or harmonic")
+    stiffness_ratio: float = option(1.7, "double/single (square) or max/min (harmonic) stiffness ratio")
     coupling: bool = True
-    friction: bool = True
+    friction: bool = option(True, "friction factors of the mesh forces, both models")
     reference: OperatingPoint = field(default_factory=lambda: OperatingPoint(PAPER_SPEEDS_RPM[0], PAPER_POWER_W))
 
     def __post_init__(self) -> None:
@@ -302,7 +316,7 @@ class ImpactFreeModel:
     ``damping_in_backlash`` (reading 16; the default, off, is the readings study's choice)."""
 
     excitation: MeshExcitation = field(default_factory=MeshExcitation)
-    damping_in_backlash: bool = False
+    damping_in_backlash: bool = damping_in_backlash()
     name: str = field(default="impact-free", init=False)
 
     def __post_init__(self) -> None:
@@ -325,14 +339,22 @@ class ImpactModel:
     (and, in the excitation, the square-wave stiffness)."""
 
     excitation: MeshExcitation = field(default_factory=MeshExcitation)
-    switching: bool = True
-    pulse_time: PulseTime = PulseTime.REFERENCE
-    impact_stiffness: ContactStiffness = DEFAULT_STIFFNESS
-    boundary_law: BoundaryLaw = BoundaryLaw.PAPER
-    boundary_restitution: float | None = 0.9
-    hysteresis: HysteresisLaw = HysteresisLaw.LANKARANI_NIKRAVESH
-    damping_rule: DampingRule = DampingRule.SHARED
-    damping_in_backlash: bool = False
+    switching: bool = option(True, "tooth switching impact pulses")
+    pulse_time: PulseTime = option(PulseTime.REFERENCE, "time base of the switching pulses' width: reference (the "
+                                                        "reference operating point) or model (the model's own time "
+                                                        "scale)")
+    impact_stiffness: ContactStiffness = option(DEFAULT_STIFFNESS, "contact coefficient K of the switching impacts: "
+                                                                   "mesh (the mesh stiffness) or pair (the switching "
+                                                                   "pair's own stiffness); the default restitution is "
+                                                                   "calibrated with it",
+                                                choices=(ContactStiffness.MESH, ContactStiffness.PAIR))
+    boundary_law: BoundaryLaw = option(BoundaryLaw.PAPER, "what happens at x = +-D reached from the backlash")
+    boundary_restitution: float | None = option(0.9, "restitution of the boundary impacts in (0, 1]")
+    hysteresis: HysteresisLaw = option(HysteresisLaw.LANKARANI_NIKRAVESH, "hysteresis damping law of the impact "
+                                                                           "forces; the default restitution is "
+                                                                           "calibrated for it", flag="law")
+    damping_rule: DampingRule = option(DampingRule.SHARED, "damping term of the impact model")
+    damping_in_backlash: bool = damping_in_backlash()
     name: str = field(default="impact", init=False)
 
     def __post_init__(self) -> None:

@@ -609,8 +609,6 @@ def _executor(workers: int | None, scheduler: str | None):
 #: the name of the command's argument).
 PHYSICAL = {"speed": "speed_rpm", "torque": "torque_Nm", "power": "power_W", "backlash_um": "backlash_um",
             "error_um": "error_um", "damping_ratio": "damping_ratio"}
-#: The dimensionless numbers that a physical operating point replaces.
-NUMBERS = ("load", "omega", "damping", "error", "backlash")
 
 
 def _parameters(ctx: typer.Context, model, shared: dict, **numbers: float) -> tuple:
@@ -628,7 +626,7 @@ def _parameters(ctx: typer.Context, model, shared: dict, **numbers: float) -> tu
     if not given:
         _, e, _ = restitution_for(shared["law"], shared["restitution"], shared["impact_stiffness"])
         return DimensionlessParameters(**numbers, restitution=e), None
-    for name in NUMBERS:
+    for name in numbers:
         if getattr(ctx.get_parameter_source(name), "name", None) == "COMMANDLINE":
             raise InvalidParameter(name, "give the dimensionless numbers or a physical operating point "
                                          "(--speed ...), not both")

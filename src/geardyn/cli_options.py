@@ -66,7 +66,6 @@ X0Opt = Annotated[tuple[float, float] | None, typer.Option(
 RtolOpt = Annotated[float, typer.Option("--rtol", help="relative tolerance of the integrator (atol: rtol / 100)")]
 
 
-
 def _option_fields(model) -> dict[str, dataclasses.Field]:
     """The model options of a model class or of the excitation (fields with a help text),
     by the name of the command's argument."""

@@ -75,7 +75,7 @@ def option(default, help: str, flag: str | None = None, choices: tuple | None = 
     return field(default=default, metadata={"help": help, "flag": flag or None, "choices": choices})
 
 
-def damping_in_backlash():
+def backlash_damping_option():
     """The option both models take: whether xi x' also acts in the backlash (reading 16)."""
     return option(False, "damping xi x' also in the backlash, both models; off: only while the teeth touch")
 
@@ -316,7 +316,7 @@ class ImpactFreeModel:
     ``damping_in_backlash`` (reading 16; the default, off, is the readings study's choice)."""
 
     excitation: MeshExcitation = field(default_factory=MeshExcitation)
-    damping_in_backlash: bool = damping_in_backlash()
+    damping_in_backlash: bool = backlash_damping_option()
     name: str = field(default="impact-free", init=False)
 
     def __post_init__(self) -> None:
@@ -354,7 +354,7 @@ class ImpactModel:
                                                                            "forces; the default restitution is "
                                                                            "calibrated for it", flag="law")
     damping_rule: DampingRule = option(DampingRule.SHARED, "damping term of the impact model")
-    damping_in_backlash: bool = damping_in_backlash()
+    damping_in_backlash: bool = backlash_damping_option()
     name: str = field(default="impact", init=False)
 
     def __post_init__(self) -> None:

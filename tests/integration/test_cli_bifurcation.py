@@ -3,7 +3,7 @@ continuation, bad input.
 
 References: the command-line contract of tests/integration/test_cli.py (module docstring:
 --json on stdout, exit 0, or exit 2 with one line on stderr and no traceback) and of
-src/geardyn/cli.py; the sweep semantics of geardyn.analysis.sweep (module docstring and
+src/geardyn/cli/sweeps.py; the sweep semantics of geardyn.analysis.sweep (module docstring and
 ``transitions``: a change of period between neighbouring values is reported at their
 midpoint); the dataset layout of geardyn.io.datasets.sweep_dataset (dims direction,
 <vary>, sample) with a model dimension added by the command.

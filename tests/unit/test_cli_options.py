@@ -1,4 +1,4 @@
-"""The model options of the dynamic commands (``geardyn.cli_options``): the choice types
+"""The model options of the dynamic commands (``geardyn.cli.options``): the choice types
 list exactly the codes' labels, every flag reaches its field of the model built by
 ``build_models``, options of the impact model alone are refused for the impact-free
 model, ``--x0`` and ``--start-state`` exclude each other."""
@@ -9,7 +9,7 @@ import dataclasses
 
 import pytest
 
-from geardyn.cli_options import (
+from geardyn.cli.options import (
     IMPACT_ONLY,
     BoundaryLawChoice,
     DampingRuleChoice,

@@ -15,7 +15,7 @@ import pytest
 import typer.main
 
 from geardyn.cli import app
-from geardyn.cli_options import BOTH_MODELS, EXCITATION, IMPACT_ONLY, MODEL_OPTIONS, ModelOptions
+from geardyn.cli.options import BOTH_MODELS, EXCITATION, IMPACT_ONLY, MODEL_OPTIONS, ModelOptions
 from geardyn.dynamics.models import ImpactFreeModel, ImpactModel, MeshExcitation
 from geardyn.io.datasets import model_attributes
 

@@ -1,0 +1,186 @@
+"""The impact commands: one tooth impact (Table 2), the switching impacts of a meshing cycle
+(Tables 3-5)."""
+
+from __future__ import annotations
+
+from typing import Annotated
+
+import typer
+
+from geardyn.cli.options import (
+    LawOpt,
+    choices,
+)
+from geardyn.parameters.calibration import DEFAULT_STIFFNESS, restitution_for
+from geardyn.parameters.paper import PAPER_POWER_W
+from geardyn.physics.contact import EXPONENTS, ContactStiffness
+from geardyn.physics.errors import InvalidParameter
+from geardyn.physics.switching import SwitchingReading
+from geardyn.cli.app import (
+    ConfigOpt,
+    JsonOpt,
+    OverwriteOpt,
+    PlotOpt,
+    TableOpt,
+    _claim,
+    _config,
+    _emit,
+    _not_with,
+    _plot,
+    _table,
+    _table_file,
+    _target,
+    _user_errors,
+    app,
+)
+from geardyn.cli.shared import (
+    RestitutionOpt,
+)
+
+def _velocities(values: list[str]) -> list[float]:
+    """Parse ``--velocity 1 --velocity 2`` or ``--velocity 1,2,3`` into velocities in their
+    range (checked before the pair is built, so that an error is the only line)."""
+    from geardyn.physics.impact import IMPACT_RANGES
+
+    out: list[float] = []
+    for item in values:
+        for part in item.split(","):
+            try:
+                v = float(part)
+            except ValueError:
+                raise InvalidParameter("velocity", f"must be a number in m/s, got {part!r}") from None
+            out.append(IMPACT_RANGES["velocity"].check("velocity", v))
+    if not out:
+        raise InvalidParameter("velocity", "give at least one approach velocity in m/s")
+    return out
+
+
+
+MethodChoice = choices("MethodChoice", ("energy", "impulse"))
+ExponentChoice = choices("ExponentChoice", EXPONENTS)
+
+
+@app.command()
+@_user_errors
+def impact(method: Annotated[MethodChoice, typer.Option(help="energy (paper 3.2) or impulse (the method it is compared with)")] = MethodChoice.ENERGY,
+           velocity: Annotated[list[str], typer.Option(help="approach velocity (m/s); repeat or give a comma list")] = ["1"],
+           config: ConfigOpt = None, restitution: RestitutionOpt = None,
+           law: LawOpt = None,
+           exponent: Annotated[ExponentChoice | None, typer.Option(help="contact exponent: line (10/9, the default), point (3/2) or linear (1)")] = None,
+           stiffness: Annotated[ContactStiffness | None, typer.Option(help=f"energy method contact coefficient: mesh (the paper's k(t)), pair (the entering pair's own stiffness at mesh-in) or palmgren (default: {DEFAULT_STIFFNESS.value}); the default restitution is calibrated with mesh or pair")] = None,
+           integrate: Annotated[bool, typer.Option("--integrate", help="integrate the contact law instead of the closed form")] = False,
+           out_file: TableOpt = None, as_json: JsonOpt = False, plot: PlotOpt = None,
+           overwrite: OverwriteOpt = False) -> None:
+    """Peak impact force and impact duration (Table 2)."""
+    from geardyn.physics.contact import ContactLaw, palmgren_coefficient
+    from geardyn.physics.impact import (
+        energy_impact,
+        energy_impact_history,
+        impulse_impact,
+    )
+
+    method = method.value
+    if method == "impulse":           # the impulse method is elastic Hertz contact with its own coefficient
+        _not_with("to --method impulse (elastic Hertz contact, n = 3/2)", restitution=restitution, law=law,
+                  exponent=exponent, stiffness=stiffness, integrate=integrate)
+    plot_target, out_target = _target(plot, "plot", "plot"), _target(out_file, "table")
+    _claim(plot_target, out_target, overwrite=overwrite)
+    exponent = (exponent or ExponentChoice.LINE).value
+    source = stiffness or DEFAULT_STIFFNESS
+    speeds = _velocities(velocity)
+    gp = _config(config).gear_pair()
+    hysteresis, e, cal = restitution_for(law, restitution, source)
+    mass = gp.equivalent_mass
+    histories = {}
+    if method == "impulse":
+        k = cal.impulse_stiffness
+        results = [impulse_impact(k, mass, v) for v in speeds]
+        payload = {"method": "impulse", "contact_stiffness": k, "exponent": EXPONENTS["point"]}
+    else:
+        from geardyn.parameters.calibration import table2_contact_stiffness
+
+        n = EXPONENTS[exponent]
+        k = palmgren_coefficient(gp, n) if source is ContactStiffness.PALMGREN else table2_contact_stiffness(gp, source)
+        contact = ContactLaw(k, n, e, hysteresis)
+        if integrate or plot is not None:
+            histories = {f"{v:g} m/s": energy_impact_history(contact, mass, v) for v in speeds}
+        results = ([h.result for h in histories.values()] if integrate
+                   else [energy_impact(contact, mass, v) for v in speeds])
+        payload = {"method": "energy", "restitution": e, "law": hysteresis.value, "exponent": n,
+                   "contact_stiffness": k, "contact_stiffness_source": source.value, "integrated": integrate}
+    rows = [r.record() for r in results]
+    payload.update({"equivalent_mass_kg": mass, "rows": rows})
+    if len(rows) == 1:
+        payload.update(rows[0])
+    _table_file(out_target, rows, payload)
+
+    def figure():
+        from geardyn.physics.impact import energy_impact_history as history
+        from geardyn.plotting.meshing import impact_history_figure
+
+        return impact_history_figure(histories or {f"{v:g} m/s (elastic Hertz contact of the impulse method)":
+                                                   history(ContactLaw(k, 1.5, 1.0), mass, v) for v in speeds})
+
+    _plot(figure, plot_target)
+    table = _table(f"{method} method",
+                   ["v (m/s)", "peak force (N)", "duration (us)", "compression (us)", "restitution (us)", "max deform. (m)"],
+                   [(f"{r['velocity_m_per_s']:g}", f"{r['peak_force_N']:.3f}", f"{r['duration_us']:.4f}",
+                     f"{r['compression_us']:.4f}", f"{r['restitution_us']:.4f}", f"{r['max_deformation_m']:.4e}")
+                    for r in rows])
+    _emit(payload, as_json, table)
+
+
+@app.command()
+@_user_errors
+def switching(speed: Annotated[float, typer.Option(help="pinion speed (r/min)")] = 1000.0,
+              power: Annotated[float, typer.Option(help="transmitted power (W)")] = PAPER_POWER_W,
+              config: ConfigOpt = None, restitution: RestitutionOpt = None, law: LawOpt = None,
+              reading: Annotated[SwitchingReading, typer.Option(help="peak force: coupled (dynamic + impact force), pulse (impact alone) or unshared (impact + the pair's force where it does not share the load)")] = SwitchingReading.COUPLED,
+              stiffness: Annotated[ContactStiffness, typer.Option(help="contact coefficient: mesh (the paper's k(t)), pair (the switching pair's own stiffness) or palmgren; the default restitution is calibrated with mesh or pair")] = ContactStiffness.MESH,
+              out_file: TableOpt = None, as_json: JsonOpt = False, plot: PlotOpt = None,
+              overwrite: OverwriteOpt = False) -> None:
+    """The seven stages of a meshing cycle and the four switching impact forces (Tables 3-5)."""
+    from geardyn.physics.operating import OperatingPoint
+    from geardyn.physics.switching import (
+        cycle_force,
+        switching_impacts,
+        switching_instants,
+    )
+
+    plot_target, out_target = _target(plot, "plot", "plot"), _target(out_file, "table")
+    _claim(plot_target, out_target, overwrite=overwrite)
+    cfg = _config(config)
+    gp = cfg.gear_pair()
+    op = OperatingPoint(speed, power)
+    hysteresis, e, _ = restitution_for(law, restitution, stiffness)
+    cycle = switching_impacts(gp, op, e, hysteresis, stiffness=stiffness, reading=reading,
+                              lubrication=cfg.lubrication_model())
+    pct = cycle.stage_percentages
+    payload = {
+        "speed_rpm": speed, "power_W": power, "restitution": e, "law": hysteresis.value, "reading": reading.value,
+        "stages": [{"name": k, "duration_us": v * 1e6, "percent": pct[k]} for k, v in cycle.stage_durations.items()],
+        "peak_force_N": {k: i.peak_force for k, i in cycle.impacts.items()},
+        "impact_force_N": {k: i.impact.peak_force for k, i in cycle.impacts.items()},
+        "force_mutation_N": {k: i.mutation for k, i in cycle.impacts.items()},
+        "approach_velocity_m_per_s": {k: i.impact.velocity_in for k, i in cycle.impacts.items()},
+        "impact_duration_us": {k: i.impact.duration * 1e6 for k, i in cycle.impacts.items()},
+    }
+    impact_keys = [k for k in payload if k.endswith(("_N", "_m_per_s", "_us")) and isinstance(payload[k], dict)]
+    _table_file(out_target, [{"stage": st["name"], "duration_us": st["duration_us"], "percent": st["percent"],
+                              **{key: payload[key].get(st["name"].removesuffix("_impact"), "") for key in impact_keys}}
+                             for st in payload["stages"]], payload)
+
+    def figure():
+        from geardyn.plotting.meshing import cycle_force_figure
+
+        label = f"{speed:g} r/min, {power:g} W"
+        return cycle_force_figure({label: cycle_force(gp, cycle, lubrication=cfg.lubrication_model())},
+                                  {label: switching_instants(gp, op)})
+
+    _plot(figure, plot_target)
+    peaks = {f"{k}_impact": i.peak_force for k, i in cycle.impacts.items()}
+    table = _table(f"meshing cycle at {speed:g} r/min, {power:g} W",
+                   ["stage", "duration (us)", "share (%)", "peak force (N)"],
+                   [(k.replace("_", " "), f"{v * 1e6:.4f}", f"{pct[k]:.4f}", f"{peaks[k]:.3f}" if k in peaks else "")
+                    for k, v in cycle.stage_durations.items()])
+    _emit(payload, as_json, table)

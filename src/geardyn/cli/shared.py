@@ -1,0 +1,131 @@
+"""What the dynamic commands share: their shared options, the progress bar, the executor
+of a sweep, the dimensionless parameters or the operating point of a command, its rows."""
+
+from __future__ import annotations
+
+from typing import Annotated
+
+import typer
+
+from geardyn.cli.options import (
+    MODEL_OPTIONS,
+    shared_options,
+)
+from geardyn.parameters.calibration import restitution_for
+from geardyn.physics.errors import InvalidParameter, check_count
+from geardyn.cli.app import (
+    BacklashUmOpt,
+    DampingRatioOpt,
+    ErrorUmOpt,
+    PowerOpt,
+    SpeedOpt,
+    TorqueOpt,
+    _not_with,
+    err,
+)
+
+RestitutionOpt = Annotated[float | None, typer.Option("--restitution", help="coefficient of restitution in (0, 1] (default: the calibrated one)")]
+#: The options of every dynamic command beside its own: the physical operating point, the
+#: restitution and the model options (declared once, :func:`~geardyn.cli.options.shared_options`).
+dynamic_options = shared_options({
+    "speed": SpeedOpt, "torque": TorqueOpt, "power": PowerOpt, "backlash_um": BacklashUmOpt, "error_um": ErrorUmOpt,
+    "damping_ratio": DampingRatioOpt, "restitution": RestitutionOpt, **MODEL_OPTIONS})
+
+
+
+class _Bar:
+    """A rich progress bar on stderr (hidden with --json), counting parameter values."""
+
+    def __init__(self, total: int, label: str, hidden: bool):
+        from rich.progress import Progress
+
+        self._progress = Progress(console=err, transient=True, disable=hidden or not err.is_terminal)
+        self._task = self._progress.add_task(label, total=total)
+
+    def __enter__(self):
+        self._progress.__enter__()
+        return lambda n: self._progress.advance(self._task, n)
+
+    def __exit__(self, *exc):
+        return self._progress.__exit__(*exc)
+
+
+def _executor(workers: int | None, scheduler: str | None):
+    """The executor of a sweep: ``workers`` local processes (default 1), or a Dask cluster's."""
+    from geardyn.analysis.sweep import MAX_WORKERS
+
+    if scheduler is None:
+        return check_count("workers", 1 if workers is None else workers, 1, MAX_WORKERS)
+    _not_with("with --scheduler (the cluster's workers do the work)", workers=workers)
+    if not scheduler.strip() or any(c.isspace() for c in scheduler):
+        raise InvalidParameter("scheduler", f"must be a scheduler address such as tcp://host:8786, got {scheduler!r}")
+    try:
+        from dask.distributed import Client
+    except ImportError:
+        raise InvalidParameter("scheduler", "needs dask[distributed]: pip install 'geardyn[dask]'") from None
+    try:
+        return Client(scheduler, timeout=10).get_executor()
+    except (OSError, ValueError, TypeError, TimeoutError) as exc:
+        reason = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        raise InvalidParameter("scheduler", f"cannot reach a Dask scheduler at {scheduler!r}: {reason}") from None
+
+
+#: The options of a physical operating point (the fields of :class:`OperatingPointSI`, by
+#: the name of the command's argument).
+PHYSICAL = {"speed": "speed_rpm", "torque": "torque_Nm", "power": "power_W", "backlash_um": "backlash_um",
+            "error_um": "error_um", "damping_ratio": "damping_ratio"}
+
+
+def _parameters(ctx: typer.Context, model, shared: dict, **numbers: float) -> tuple:
+    """A command's dimensionless parameters and, where it was given one, its physical
+    operating point (an :class:`~geardyn.parameters.operating_point.AtOperatingPoint`,
+    else None): ``numbers`` the command's dimensionless numbers (load, omega, damping,
+    error, backlash), ``shared`` its shared options (the operating point, the restitution
+    and the model options), ``ctx`` its typer context (which tells an option typed from its
+    default). An operating point is refused beside any dimensionless number given on the
+    command line."""
+    from geardyn.parameters.dimensionless import DimensionlessParameters
+    from geardyn.parameters.operating_point import OperatingPointSI, at_operating_point
+
+    given = {field: shared[name] for name, field in PHYSICAL.items() if shared[name] is not None}
+    if not given:
+        _, e, _ = restitution_for(shared["law"], shared["restitution"], shared["impact_stiffness"])
+        return DimensionlessParameters(**numbers, restitution=e), None
+    for name in numbers:
+        if getattr(ctx.get_parameter_source(name), "name", None) == "COMMANDLINE":
+            raise InvalidParameter(name, "give the dimensionless numbers or a physical operating point "
+                                         "(--speed ...), not both")
+    for name in ("speed", "backlash_um"):
+        if PHYSICAL[name] not in given:
+            raise InvalidParameter(name, f"the operating point needs --{name.replace('_', '-')}")
+    at = at_operating_point(model.excitation.pair, OperatingPointSI(**given), restitution=shared["restitution"],
+                            law=shared["law"], impact_stiffness=shared["impact_stiffness"],
+                            coupling=model.excitation.coupling)
+    return at.params, at
+
+
+def _operating_row(operating) -> list[tuple[str, str]]:
+    """The table row of an operating point's dimensionless values (none without one)."""
+    if operating is None:
+        return []
+    d = operating.params
+    return [("dimensionless parameters of the operating point",
+             f"F = {d.load:.6g}, omega = {d.omega:.6g}, xi = {d.damping:.6g}, eps = {d.error:.6g}")]
+
+
+def _speed_row(model, omega: float, payload: dict) -> tuple[str, str]:
+    """The pinion speed of ``omega`` for the model's pair, put into ``payload``
+    (``pinion_speed_rpm``) and as a table row: with the paper's inertias (kg mm^2) the
+    dimensionless cases lie at millions of r/min, which a user should see."""
+    from geardyn.parameters.dimensionless import pinion_speed_rpm
+
+    ex = model.excitation
+    payload["pinion_speed_rpm"] = rpm = pinion_speed_rpm(ex.pair, omega, ex.coupling)
+    return f"pinion speed at omega = {omega:g}", f"{rpm:.4g} r/min (mesh frequency / natural frequency of this pair)"
+
+
+def _integration(rtol: float):
+    """The integrator settings of ``--rtol`` (atol = rtol / 100)."""
+    from geardyn.dynamics.simulate import Integration
+
+    return Integration(rtol=rtol, atol=rtol * 1e-2)

@@ -1,0 +1,397 @@
+"""The commands over a parameter: continuation, bifurcation diagrams, frequency responses
+and two-parameter maps."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import numpy as np
+import typer
+from rich.console import Group
+
+from geardyn.cli.options import (
+    ContinuationChoice,
+    ModelChoice,
+    ModelOptions,
+    ModelsChoice,
+    SweepChoice,
+    VaryChoice,
+    build_models,
+    choices,
+    initial_state,
+    typed_options,
+)
+from geardyn.physics.errors import InvalidParameter
+from geardyn.cli.app import (
+    ConfigOpt,
+    JsonOpt,
+    OverwriteOpt,
+    PlotOpt,
+    TABLE7_NUMBERS,
+    _claim,
+    _config,
+    _emit,
+    _pair_source,
+    _plot,
+    _table,
+    _target,
+    _user_errors,
+    app,
+    sweep_options,
+    sweep_range,
+)
+from geardyn.cli.shared import (
+    _Bar,
+    _executor,
+    _integration,
+    _operating_row,
+    _parameters,
+    dynamic_options,
+)
+
+@app.command()
+@_user_errors
+@dynamic_options
+@typed_options(TABLE7_NUMBERS)
+def continuation(ctx: typer.Context, vary: Annotated[VaryChoice, typer.Option(help="the continued parameter")] = VaryChoice.OMEGA,
+                 start: Annotated[float, typer.Option(help="first value (the orbit is found there)")] = 0.5,
+                 stop: Annotated[float, typer.Option(help="last value")] = 2.5,
+                 model: Annotated[ModelChoice, typer.Option(help="impact (with tooth meshing impacts) or impact-free")] = ModelChoice.IMPACT,
+                 period: Annotated[int, typer.Option(help="the orbit's period k in mesh periods")] = 1,
+                 *, load, omega, damping, error, backlash,
+                 shared: dict | None = None,
+                 x0: Annotated[tuple[float, float] | None, typer.Option(
+                     "--x0", help="the guess (x, v) of the first orbit (default: the settled state from rest)")] = None,
+                 max_period: Annotated[int, typer.Option(
+                     help="switch onto the doubled branch at each period-doubling, up to this period "
+                          "(equal to --period: no switching)")] = 8,
+                 sweep_values: Annotated[int | None, typer.Option(
+                     "--sweep", help="also the brute-force bifurcation diagram over [start, stop] with this many "
+                                     "values, drawn under the branches by --plot")] = None,
+                 config: ConfigOpt = None,
+                 plot: PlotOpt = None, as_json: JsonOpt = False, overwrite: OverwriteOpt = False) -> None:
+    """Branches of periodic orbits over one parameter, with their bifurcations located and the
+    period-doubling cascade followed. Defaults: Table 7's base point (F 0.1, omega 1.2, xi 0.15, eps 0.2)."""
+    from geardyn.analysis.continuation import cascade
+    from geardyn.dynamics.simulate import check_state
+
+    options = ModelOptions.of(shared)
+    plot_target = _target(plot, "plot", "plot")
+    _claim(plot_target, overwrite=overwrite)
+    (m,) = build_models(model.value, options, _config(config).gear_pair()).values()
+    base, operating = _parameters(ctx, m, shared, load=load, omega=omega, damping=damping, error=error, backlash=backlash)
+    if max_period < period:
+        raise InvalidParameter("max_period", f"must be at least --period ({period}), got {max_period}")
+    brute = None
+    if sweep_values is not None:
+        from geardyn.analysis.sweep import axis, sweep
+
+        (brute,) = sweep(m, base, vary.value, axis(min(start, stop), max(start, stop), sweep_values))
+    branches = cascade(m, base, vary.value, start, stop, period, x0=None if x0 is None else check_state(x0),
+                       max_period=max_period)
+    found = sorted((b for branch in branches for b in branch.bifurcations), key=lambda b: (b.value, b.period))
+    payload = {"vary": vary.value, "branches": [b.record() for b in branches], "bifurcations": [b.record() for b in found]}
+    rpm_per_omega = None
+    if operating is not None:
+        payload["operating_point"] = operating.record()
+        if vary is VaryChoice.OMEGA:                      # an engineer reads the bifurcations in r/min
+            from geardyn.parameters.dimensionless import pinion_speed_rpm
+
+            rpm_per_omega = pinion_speed_rpm(m.excitation.pair, 1.0, m.excitation.coupling)
+            for record in payload["bifurcations"]:
+                record["speed_rpm"] = record["value"] * rpm_per_omega
+    if brute is not None:
+        payload["sweep"] = brute.record()
+
+    def figure():
+        from geardyn.plotting.sweeps import branches_figure
+
+        return branches_figure(branches, vary.value, m.name, brute, rpm_per_omega)
+
+    _plot(figure, plot_target)
+    rows = [(f"period-{b.period} branch", f"{b.values.size} points, {int(b.stable.sum())} stable; {b.end}")
+            for b in branches]
+    rows += [(f"{b.kind} (period {b.period})", f"{vary.value} = {b.value:.8f}"
+              + ("" if rpm_per_omega is None else f" ({b.value * rpm_per_omega:.6g} r/min)")) for b in found]
+    rows += _operating_row(operating)
+    _emit(payload, as_json, _table(f"branches over {vary.value}, {m.name} model", None, rows))
+
+
+@app.command()
+@_user_errors
+@dynamic_options
+@sweep_options
+@sweep_range
+def bifurcation(ctx: typer.Context, model: Annotated[ModelsChoice, typer.Option(help="impact, impact-free or both (the options of the impact model alone then shape its impact model)")] = ModelsChoice.BOTH,
+                vary: Annotated[SweepChoice, typer.Option(
+                    help="the swept parameter; speed: the pinion speed in r/min of an operating point (--speed "
+                         "--torque ...), at its torque")] = SweepChoice.OMEGA,
+                *, start, stop, num,
+                load, omega, damping, error, backlash,
+                shared: dict | None = None,
+                start_state, x0, transient, samples,
+                lyapunov: Annotated[bool, typer.Option("--lyapunov", help="also the top Lyapunov exponent")] = False,
+                continuation: Annotated[ContinuationChoice | None, typer.Option(help="seed each value with the previous attractor, going up, down or both")] = None,
+                refine: Annotated[bool, typer.Option(
+                    "--refine", help="locate each transition on the periodic orbits continued from the sweep's "
+                                     "periodic windows, where a branch reaches it")] = False,
+                rtol, workers, scheduler, config,
+                out_file: Annotated[Path | None, typer.Option("--out", help="FILE.nc or FILE.zarr for the diagram data; an interrupted run resumes")] = None,
+                plot: PlotOpt = None, as_json: JsonOpt = False, overwrite: OverwriteOpt = False) -> None:
+    """Bifurcation and top Lyapunov exponent diagrams over one parameter. Defaults: Table 7's base point (F 0.1, omega 1.2, xi 0.15, eps 0.2). rtol 1e-9."""
+    from geardyn.analysis.sweep import axis
+    from geardyn.io.runs import bifurcation_run
+
+    options, origin = ModelOptions.of(shared), initial_state(x0, start_state)
+    values = axis(start, stop, num)
+    out_target, plot_target = _target(out_file, "sweep"), _target(plot, "plot", "plot")
+    _claim(out_target, plot_target, overwrite=overwrite)
+    executor = _executor(workers, scheduler)
+    models = build_models(model.value, options, _config(config).gear_pair())
+    base, operating = _parameters(ctx, next(iter(models.values())), shared, load=load, omega=omega, damping=damping, error=error, backlash=backlash)
+    field, swept, rpm_per_omega = vary.value, values, None
+    if vary is SweepChoice.SPEED:
+        field, swept, rpm_per_omega = "omega", *_speeds(values, operating, next(iter(models.values())))
+    directions = 2 if continuation is ContinuationChoice.BOTH else 1
+    with _Bar(num * directions * len(models), f"bifurcation over {vary.value}", as_json) as advance:
+        results = bifurcation_run(models, base, field, swept, out=out_target, pair_source=_pair_source(config),
+                                  operating_point=operating, transient=transient, samples=samples,
+                                  lyapunov=lyapunov, continuation=continuation and continuation.value,
+                                  executor=executor, progress=advance, x0=origin, integration=_integration(rtol))
+    payload = {"vary": vary.value, "values": values.tolist(),
+               "models": {name: [r.record() for r in runs] for name, runs in results.items()}}
+    if rpm_per_omega is not None:
+        payload["omega_values"] = swept.tolist()
+        for t in (t for runs in payload["models"].values() for r in runs for t in r["transitions"]):
+            t["speed_rpm"] = t["value"] * rpm_per_omega
+    if refine:
+        _refine(models, base, results, payload["models"])
+    if operating is not None:
+        from geardyn.analysis.physical import sweep_si
+
+        payload["operating_point"] = operating.record()
+        for name, runs in results.items():
+            for r, record in zip(runs, payload["models"][name]):
+                record["si"] = sweep_si(r, base, operating)
+    name = next(iter(models))
+    first = payload["models"][name][0]
+    payload.update({key: first[key] for key in ("period", "tle", "motion", "transitions")})
+    if directions == 2:
+        from geardyn.analysis.response import hysteresis
+
+        payload["hysteresis"] = {name: [list(h) for h in hysteresis(*runs, "x_rms")] for name, runs in results.items()}
+    if out_target is not None:
+        payload["out"] = str(out_file)
+
+    def figure():
+        from geardyn.plotting.sweeps import bifurcation_figure
+
+        return bifurcation_figure(results, field, rpm_per_omega, base)
+
+    _plot(figure, plot_target)
+    tables = []
+    for label, records in payload["models"].items():
+        for record in records:
+            way = "" if record["direction"] == "fixed" else f", going {record['direction']}"
+            rows = [(_transition_value(t) + ("" if rpm_per_omega is None else f" ({t['speed_rpm']:.5g})"), t["kind"],
+                     t["from"], t["to"]) for t in record["transitions"]]
+            tables.append(_table(f"bifurcation over {vary.value}: transitions ({label} model{way})",
+                                 ["value" if rpm_per_omega is None else "omega (pinion r/min)", "kind", "from", "to"],
+                                 rows or [("-", "none", "", "")]))
+        if directions == 2:
+            tables.append(_table(f"{label} model: where the up and down attractors differ (RMS of x)", None,
+                                 [("up and down differ", f"{a:.5g} to {b:.5g}" + (
+                                     "" if rpm_per_omega is None else f" ({a * rpm_per_omega:.5g} to {b * rpm_per_omega:.5g} r/min)"))
+                                  for a, b in payload["hysteresis"][label]] or [("up and down differ", "nowhere")]))
+    _emit(payload, as_json, Group(*tables))
+
+
+ResponseChoice = choices("ResponseChoice", ("omega", "speed"))
+
+
+@app.command()
+@_user_errors
+@dynamic_options
+@sweep_options
+@sweep_range
+def response(ctx: typer.Context, model: Annotated[ModelChoice, typer.Option(help="impact (with tooth meshing impacts) or impact-free")] = ModelChoice.IMPACT,
+             vary: Annotated[ResponseChoice, typer.Option(
+                 help="omega (dimensionless) or speed (pinion r/min of an operating point, at its torque)")] = ResponseChoice.OMEGA,
+             *, start, stop, num,
+             direction: Annotated[ContinuationChoice, typer.Option(
+                 help="follow the attractor going up, down or both (both shows the jumps and the hysteresis)")] = ContinuationChoice.BOTH,
+             load, omega, damping, error, backlash,
+             shared: dict | None = None,
+             start_state, x0, transient, samples,
+             rtol, workers, scheduler, config,
+             out_file: Annotated[Path | None, typer.Option("--out", help="FILE.nc or FILE.zarr for the response data; an interrupted run resumes")] = None,
+             plot: PlotOpt = None, as_json: JsonOpt = False, overwrite: OverwriteOpt = False) -> None:
+    """Frequency response: RMS and peak-to-peak dynamic transmission error and dynamic factor
+    per value, followed up and down, with the jumps and the hysteresis. Defaults: Table 7's base point (F 0.1, omega 1.2, xi 0.15, eps 0.2). rtol 1e-9."""
+    from geardyn.analysis.physical import sweep_si
+    from geardyn.analysis.response import hysteresis, jumps
+    from geardyn.analysis.sweep import axis
+    from geardyn.io.runs import bifurcation_run
+
+    options, origin = ModelOptions.of(shared), initial_state(x0, start_state)
+    values = axis(start, stop, num)
+    out_target, plot_target = _target(out_file, "sweep"), _target(plot, "plot", "plot")
+    _claim(out_target, plot_target, overwrite=overwrite)
+    executor = _executor(workers, scheduler)
+    models = build_models(model.value, options, _config(config).gear_pair())
+    (m,) = models.values()
+    base, operating = _parameters(ctx, m, shared, load=load, omega=omega, damping=damping, error=error, backlash=backlash)
+    swept, scale = values, 1.0
+    if vary is ResponseChoice.SPEED:
+        swept, scale = _speeds(values, operating, m)
+    with _Bar(num * (2 if direction is ContinuationChoice.BOTH else 1), f"response over {vary.value}", as_json) as advance:
+        (runs,) = bifurcation_run(models, base, "omega", swept, out=out_target, pair_source=_pair_source(config),
+                                  operating_point=operating, title="frequency response", transient=transient,
+                                  samples=samples, continuation=direction.value, executor=executor, progress=advance,
+                                  x0=origin, integration=_integration(rtol)).values()
+    curves = []
+    for r in runs:
+        record = r.record()
+        found = jumps(r, "x_rms")
+        for j in found:
+            j["value"] *= scale
+        record.update(values=(r.values * scale).tolist(), jumps=found)
+        if operating is not None:
+            record["si"] = sweep_si(r, base, operating)
+        curves.append(record)
+    ranges = [(a * scale, b * scale) for a, b in hysteresis(*runs, "x_rms")] if len(runs) == 2 else []
+    payload = {"vary": vary.value, "values": values.tolist(), "directions": curves,
+               "hysteresis": [list(h) for h in ranges]}
+    if vary is ResponseChoice.SPEED:
+        payload["omega_values"] = swept.tolist()
+    if operating is not None:
+        payload["operating_point"] = operating.record()
+    if out_target is not None:
+        payload["out"] = str(out_file)
+    length, unit = (operating.half_backlash_m * 1e6, "um") if operating is not None else (1.0, "b_c")
+
+    def curve(c):
+        """One direction drawn: the RMS DTE and the jumps in ``unit``, the dynamic factor."""
+        stats = {k: np.array(v, dtype=float) for k, v in c["response"].items()}
+        return {"direction": c["direction"], "values": np.array(c["values"]), "rms": stats["x_rms"] * length,
+                "dynamic_factor": stats["force_max"] / base.load,
+                "jumps": [dict(j, before=j["before"] * length, after=j["after"] * length) for j in c["jumps"]]}
+
+    def figure():
+        from geardyn.plotting.sweeps import response_figure
+
+        label = "pinion speed (r/min)" if vary is ResponseChoice.SPEED else "omega"
+        return response_figure([curve(c) for c in curves], label, f"RMS dynamic transmission error ({unit})", ranges,
+                               m.name)
+
+    _plot(figure, plot_target)
+    rows = []
+    at = " r/min" if vary is ResponseChoice.SPEED else ""
+    for c in map(curve, curves):
+        peak = int(np.nanargmax(c["rms"]))
+        rows.append((f"{c['direction']}: largest RMS DTE", f"{c['rms'][peak]:.4g} {unit} at {c['values'][peak]:.5g}{at}"))
+        rows += [(f"{c['direction']}: jump at {j['value']:.5g}{at}",
+                  f"RMS DTE {j['before']:.4g} -> {j['after']:.4g} {unit}") for j in c["jumps"]]
+    rows += [("up and down differ", f"{a:.5g} to {b:.5g}{at}") for a, b in ranges]
+    rows += _operating_row(operating)
+    _emit(payload, as_json, _table(f"frequency response over {vary.value}, {m.name} model", None, rows))
+
+
+def _speeds(values: np.ndarray, operating, model) -> tuple[np.ndarray, float]:
+    """The omegas of a sweep over the pinion speeds ``values`` (r/min) and the r/min per unit
+    omega of the model's pair. Only omega changes: the load F, and so the torque, stay those
+    of the operating point (with --power, the torque at its --speed)."""
+    from geardyn.parameters.operating_point import speeds_to_omegas
+
+    if operating is None:
+        raise InvalidParameter("vary", "a sweep over speed needs an operating point (--speed, --torque, --backlash-um)")
+    return speeds_to_omegas(model.excitation.pair, values, model.excitation.coupling, "start")
+
+
+def _refine(models: dict, base, results: dict, records: dict) -> None:
+    """Each transition of ``records`` (the sweep records by model and direction) with its
+    located value where a continued branch reaches it: ``grid_value`` keeps the sweep's,
+    ``located`` the bifurcation (None: no branch reaches it)."""
+    from geardyn.analysis.refine import by_continuation, window_branches
+    from geardyn.analysis.sweep import transitions
+
+    for name, runs in results.items():
+        for run, record in zip(runs, records[name]):
+            branches = window_branches(models[name], base, run)
+            for t, entry in zip(transitions(run), record["transitions"]):
+                found = by_continuation(run, t, branches)
+                entry["grid_value"] = t["value"]
+                entry["located"] = None if found is None else found.record()
+                if found is not None:
+                    entry["value"] = found.value
+
+
+def _transition_value(t: dict) -> str:
+    """A transition's value for the table: located to 8 digits (with the bifurcation), else the grid's."""
+    if t.get("located") is None:
+        return f"{t['value']:.4g}" + (" (grid)" if "located" in t else "")
+    return f"{t['value']:.8f} ({t['located']['kind']})"
+
+
+def _pair_option(name: str, text: str, cast):
+    parts = [p.strip() for p in text.split(",")]
+    if len(parts) != 2:
+        raise InvalidParameter(name, f"give two comma-separated values, got {text!r}")
+    try:
+        return tuple(cast(p) for p in parts)
+    except ValueError:
+        raise InvalidParameter(name, f"cannot read {text!r}") from None
+
+
+@app.command("map")
+@_user_errors
+@dynamic_options
+@sweep_options
+def parameter_map(ctx: typer.Context, model: Annotated[ModelChoice, typer.Option(help="impact or impact-free")] = ModelChoice.IMPACT,
+                  vary: Annotated[str, typer.Option(help="two parameters, e.g. omega,load")] = "omega,load",
+                  start: Annotated[str, typer.Option(help="first values, e.g. 0.5,0.05")] = "0.5,0.05",
+                  stop: Annotated[str, typer.Option(help="last values, e.g. 2.5,0.3")] = "2.5,0.3",
+                  num: Annotated[str, typer.Option(help="number of values of each, e.g. 40,20")] = "40,20",
+                  *, load, omega, damping, error, backlash,
+                  shared: dict | None = None,
+                  start_state, x0, transient, samples,
+                  rtol, workers, scheduler, config,
+                  out_file: Annotated[Path | None, typer.Option("--out", help="FILE.nc or FILE.zarr for the map")] = None,
+                  plot: PlotOpt = None, as_json: JsonOpt = False, overwrite: OverwriteOpt = False) -> None:
+    """2-D map of period and top Lyapunov exponent over two parameters. Defaults: Table 7's base point (F 0.1, omega 1.2, xi 0.15, eps 0.2). rtol 1e-9."""
+    from geardyn.analysis.classify import chaotic
+    from geardyn.analysis.sweep import axis
+    from geardyn.io.runs import map_run
+
+    options, origin = ModelOptions.of(shared), initial_state(x0, start_state)
+    names = _pair_option("vary", vary, str)
+    starts, stops = _pair_option("start", start, float), _pair_option("stop", stop, float)
+    counts = _pair_option("num", num, int)
+    axes = [(n, axis(a, b, c)) for n, a, b, c in zip(names, starts, stops, counts)]
+    out_target, plot_target = _target(out_file, "map"), _target(plot, "plot", "plot")
+    _claim(out_target, plot_target, overwrite=overwrite)
+    executor = _executor(workers, scheduler)
+    (m,) = build_models(model.value, options, _config(config).gear_pair()).values()
+    base, operating = _parameters(ctx, m, shared, load=load, omega=omega, damping=damping, error=error, backlash=backlash)
+    with _Bar(counts[0] * counts[1], f"map over {', '.join(names)}", as_json) as advance:
+        result = map_run(m, base, axes[0], axes[1], out=out_target, pair_source=_pair_source(config),
+                         operating_point=operating, transient=transient, samples=samples,
+                         executor=executor, progress=advance, x0=origin, integration=_integration(rtol))
+    payload = result.record() | ({} if operating is None else {"operating_point": operating.record()})
+    if out_target is not None:
+        payload["out"] = str(out_file)
+
+    def figure():
+        from geardyn.plotting.sweeps import map_figure
+
+        return map_figure(result, m.name, base)
+
+    _plot(figure, plot_target)
+    exponents = result.tle[np.isfinite(result.tle)]
+    rows = [("grid", f"{counts[0]} x {counts[1]} ({names[0]} x {names[1]})"),
+            ("periodic points", str(int(np.sum(result.period > 0)))),
+            ("chaotic points (no period, TLE > 0)", str(int(np.sum(chaotic(result.period, result.tle))))),
+            ("largest TLE", f"{exponents.max():.4f} per unit tau" if exponents.size else "-"),
+            ("failed points (status not ok)", str(int(np.sum(result.status != 0))))]
+    _emit(payload, as_json, _table(f"map, {m.name} model", None, rows))

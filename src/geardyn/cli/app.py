@@ -25,7 +25,12 @@ from geardyn.cli.options import (
     typed_options,
 )
 from geardyn.io.outputs import SUFFIXES, Target, claim
-from geardyn.parameters.config import GearConfig, load_config, named_pair_text, pair_names
+from geardyn.parameters.config import (
+    GearConfig,
+    load_config,
+    named_pair_text,
+    pair_names,
+)
 from geardyn.parameters.operating_point import DEFAULT_DAMPING_RATIO
 from geardyn.parameters.paper import table1_config
 from geardyn.physics.errors import GeardynWarning, InvalidParameter
@@ -263,7 +268,6 @@ def _table(title: str, columns: list[str] | None, rows) -> Table:
     for row in rows:
         table.add_row(*(Text(str(c)) for c in row))
     return table
-
 
 
 _shown: set[str] = set()

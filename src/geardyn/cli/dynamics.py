@@ -8,18 +8,6 @@ from typing import Annotated
 import numpy as np
 import typer
 
-from geardyn.cli.options import (
-    ModelChoice,
-    ModelOptions,
-    RtolOpt,
-    StartStateOpt,
-    X0Opt,
-    build_models,
-    initial_state,
-    typed_options,
-)
-from geardyn.io.outputs import Target
-from geardyn.physics.errors import InvalidParameter
 from geardyn.cli.app import (
     CASE1_NUMBERS,
     ConfigOpt,
@@ -37,6 +25,16 @@ from geardyn.cli.app import (
     _user_errors,
     app,
 )
+from geardyn.cli.options import (
+    ModelChoice,
+    ModelOptions,
+    RtolOpt,
+    StartStateOpt,
+    X0Opt,
+    build_models,
+    initial_state,
+    typed_options,
+)
 from geardyn.cli.shared import (
     _integration,
     _operating_row,
@@ -44,6 +42,9 @@ from geardyn.cli.shared import (
     _speed_row,
     dynamic_options,
 )
+from geardyn.io.outputs import Target
+from geardyn.physics.errors import InvalidParameter
+
 
 @app.command()
 @_user_errors

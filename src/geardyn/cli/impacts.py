@@ -7,15 +7,6 @@ from typing import Annotated
 
 import typer
 
-from geardyn.cli.options import (
-    LawOpt,
-    choices,
-)
-from geardyn.parameters.calibration import DEFAULT_STIFFNESS, restitution_for
-from geardyn.parameters.paper import PAPER_POWER_W
-from geardyn.physics.contact import EXPONENTS, ContactStiffness
-from geardyn.physics.errors import InvalidParameter
-from geardyn.physics.switching import SwitchingReading
 from geardyn.cli.app import (
     ConfigOpt,
     JsonOpt,
@@ -33,9 +24,19 @@ from geardyn.cli.app import (
     _user_errors,
     app,
 )
+from geardyn.cli.options import (
+    LawOpt,
+    choices,
+)
 from geardyn.cli.shared import (
     RestitutionOpt,
 )
+from geardyn.parameters.calibration import DEFAULT_STIFFNESS, restitution_for
+from geardyn.parameters.paper import PAPER_POWER_W
+from geardyn.physics.contact import EXPONENTS, ContactStiffness
+from geardyn.physics.errors import InvalidParameter
+from geardyn.physics.switching import SwitchingReading
+
 
 def _velocities(values: list[str]) -> list[float]:
     """Parse ``--velocity 1 --velocity 2`` or ``--velocity 1,2,3`` into velocities in their
@@ -53,7 +54,6 @@ def _velocities(values: list[str]) -> list[float]:
     if not out:
         raise InvalidParameter("velocity", "give at least one approach velocity in m/s")
     return out
-
 
 
 MethodChoice = choices("MethodChoice", ("energy", "impulse"))

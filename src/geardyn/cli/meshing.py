@@ -8,7 +8,6 @@ from typing import Annotated
 import numpy as np
 import typer
 
-from geardyn.parameters.paper import PAPER_POWER_W
 from geardyn.cli.app import (
     ConfigOpt,
     JsonOpt,
@@ -23,6 +22,8 @@ from geardyn.cli.app import (
     _user_errors,
     app,
 )
+from geardyn.parameters.paper import PAPER_POWER_W
+
 
 @app.command()
 @_user_errors

@@ -7,12 +7,6 @@ from typing import Annotated
 
 import typer
 
-from geardyn.cli.options import (
-    MODEL_OPTIONS,
-    shared_options,
-)
-from geardyn.parameters.calibration import restitution_for
-from geardyn.physics.errors import InvalidParameter, check_count
 from geardyn.cli.app import (
     BacklashUmOpt,
     DampingRatioOpt,
@@ -23,6 +17,12 @@ from geardyn.cli.app import (
     _not_with,
     err,
 )
+from geardyn.cli.options import (
+    MODEL_OPTIONS,
+    shared_options,
+)
+from geardyn.parameters.calibration import restitution_for
+from geardyn.physics.errors import InvalidParameter, check_count
 
 RestitutionOpt = Annotated[float | None, typer.Option("--restitution", help="coefficient of restitution in (0, 1] (default: the calibrated one)")]
 #: The options of every dynamic command beside its own: the physical operating point, the
@@ -30,7 +30,6 @@ RestitutionOpt = Annotated[float | None, typer.Option("--restitution", help="coe
 dynamic_options = shared_options({
     "speed": SpeedOpt, "torque": TorqueOpt, "power": PowerOpt, "backlash_um": BacklashUmOpt, "error_um": ErrorUmOpt,
     "damping_ratio": DampingRatioOpt, "restitution": RestitutionOpt, **MODEL_OPTIONS})
-
 
 
 class _Bar:

@@ -7,9 +7,6 @@ from typing import Annotated
 
 import typer
 
-from geardyn.io.outputs import Target
-from geardyn.parameters.config import pair_names, template
-from geardyn.physics.errors import InvalidParameter
 from geardyn.cli.app import (
     JsonOpt,
     OverwriteOpt,
@@ -28,6 +25,10 @@ from geardyn.cli.shared import (
     _Bar,
     _executor,
 )
+from geardyn.io.outputs import Target
+from geardyn.parameters.config import pair_names, template
+from geardyn.physics.errors import InvalidParameter
+
 
 @app.command()
 @_user_errors
@@ -38,7 +39,13 @@ def readings(quick: Annotated[bool, typer.Option("--quick", help="the quick grid
                  "--workers", help="local worker processes (1 to 64; default 2)")] = None,
              scheduler: SchedulerOpt = None, as_json: JsonOpt = False, overwrite: OverwriteOpt = False) -> None:
     """The readings study: every reading of the declared grid scored on the paper's results."""
-    from geardyn.report.readings import GROUPS, declared_grid, planned_tasks, readings_run, score_row
+    from geardyn.report.readings import (
+        GROUPS,
+        declared_grid,
+        planned_tasks,
+        readings_run,
+        score_row,
+    )
 
     out_target, plot_target = _target(out_file, "readings"), _target(plot, "plot", "plot")
     _claim(out_target, plot_target, overwrite=overwrite)

@@ -10,25 +10,12 @@ import numpy as np
 import typer
 from rich.console import Group
 
-from geardyn.cli.options import (
-    ContinuationChoice,
-    ModelChoice,
-    ModelOptions,
-    ModelsChoice,
-    SweepChoice,
-    VaryChoice,
-    build_models,
-    choices,
-    initial_state,
-    typed_options,
-)
-from geardyn.physics.errors import InvalidParameter
 from geardyn.cli.app import (
+    TABLE7_NUMBERS,
     ConfigOpt,
     JsonOpt,
     OverwriteOpt,
     PlotOpt,
-    TABLE7_NUMBERS,
     _claim,
     _config,
     _emit,
@@ -41,6 +28,18 @@ from geardyn.cli.app import (
     sweep_options,
     sweep_range,
 )
+from geardyn.cli.options import (
+    ContinuationChoice,
+    ModelChoice,
+    ModelOptions,
+    ModelsChoice,
+    SweepChoice,
+    VaryChoice,
+    build_models,
+    choices,
+    initial_state,
+    typed_options,
+)
 from geardyn.cli.shared import (
     _Bar,
     _executor,
@@ -49,6 +48,8 @@ from geardyn.cli.shared import (
     _parameters,
     dynamic_options,
 )
+from geardyn.physics.errors import InvalidParameter
+
 
 @app.command()
 @_user_errors

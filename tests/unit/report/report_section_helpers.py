@@ -26,6 +26,9 @@ from __future__ import annotations
 import math
 import re
 
+import numpy as np
+
+from geardyn.analysis.sweep import SweepResult
 from geardyn.parameters.published import published
 
 PUB = published()
@@ -79,3 +82,13 @@ def assert_presentable(section) -> None:
     for f in section.figures:
         _sentence(f.caption, "caption")
         assert f.png.startswith(PNG)
+
+
+def sweep_result(vary, values, period, tle) -> SweepResult:
+    """A stand-in sweep of ``vary`` over ``values`` with the given periods and exponents
+    (every run ok, no impacts, zero responses)."""
+    n = len(values)
+    return SweepResult(vary=vary, values=np.asarray(values, float), poincare=np.zeros((n, 4, 2)),
+                       period=np.asarray(period), tle=np.asarray(tle, float), status=np.zeros(n, int),
+                       impacts_per_period=np.zeros(n), double_zone_share=np.full(n, np.nan),
+                       state_fractions=np.zeros((n, 3)), response=np.zeros((n, 6)), direction="fixed")

@@ -12,12 +12,12 @@ import pytest
 from report_section_helpers import (
     PUB,
     assert_presentable,
+    sweep_result,
 )
 
 from geardyn.analysis.sweep import (
     PERIOD_KINDS,
     TRANSITION_KINDS,
-    SweepResult,
     transitions,
 )
 from geardyn.dynamics.readings import Reading
@@ -82,7 +82,7 @@ def _stepped(threshold, kind="period"):
     def fake(model, base, vary, values, **kwargs):
         (v,) = values
         period = 1 if (v < threshold or kind != "period") else 2
-        r = _result(vary, [v], [period], [-0.1])
+        r = sweep_result(vary, [v], [period], [-0.1])
         x = v + (0.5 if v >= threshold else 0.0)
         return [dataclasses.replace(r, poincare=np.full((1, 4, 2), x))]
     return fake
@@ -95,7 +95,7 @@ def test_a_transition_is_located_by_bisection_to_the_tolerance(monkeypatch, kind
     from geardyn.analysis import refine
 
     monkeypatch.setattr(refine, "sweep", _stepped(0.31415926, kind))
-    grid = _result("omega", [0.25, 0.3, 0.35, 0.4], [1, 1, 2, 2], [-0.1] * 4)
+    grid = sweep_result("omega", [0.25, 0.3, 0.35, 0.4], [1, 1, 2, 2], [-0.1] * 4)
     transition = {"value": 0.325, "kind": "period-doubling" if kind == "period" else "jump"}
     at = refine.locate(None, None, grid, transition, 10, 10)
     assert at.exact and at.steps == 9
@@ -135,14 +135,6 @@ def test_bifurcation_rows_are_the_strict_alignment_located(pair):
         assert c.confirmed == bool(np.all(r.tle[periodic] < 1e-3)) and c.claim is False
 
 
-def _result(vary, values, period, tle):
-    n = len(values)
-    return SweepResult(vary=vary, values=np.asarray(values, float), poincare=np.zeros((n, 4, 2)),
-                       period=np.asarray(period), tle=np.asarray(tle, float), status=np.zeros(n, int),
-                       impacts_per_period=np.zeros(n), double_zone_share=np.full(n, np.nan),
-                       state_fractions=np.zeros((n, 3)), response=np.zeros((n, 6)), direction="fixed")
-
-
 def _statements(monkeypatch, pair, impact_chaos_until, free_chaos_until, heavy_chaotic, damping_tail_periodic,
                 impact_chaos_from=0):
     """statement_checks on synthetic sweeps of 10 values: chaos (period -1, exponent 0.05)
@@ -152,10 +144,10 @@ def _statements(monkeypatch, pair, impact_chaos_until, free_chaos_until, heavy_c
 
     def load_sweep(until, start=0):
         chaos = [start <= i <= until for i in range(10)]
-        return _result("load", loads, [-1 if c else 1 for c in chaos], [0.05 if c else -0.1 for c in chaos])
+        return sweep_result("load", loads, [-1 if c else 1 for c in chaos], [0.05 if c else -0.1 for c in chaos])
 
-    damping = _result("damping", np.linspace(0, 1, 10), [1] * 9 + [1 if damping_tail_periodic else -1], [-0.1] * 10)
-    runs = {"table7": {"impact": _result("omega", np.linspace(0.5, 2.5, 10), [-1] * 10, [0.05] * 10)},
+    damping = sweep_result("damping", np.linspace(0, 1, 10), [1] * 9 + [1 if damping_tail_periodic else -1], [-0.1] * 10)
+    runs = {"table7": {"impact": sweep_result("omega", np.linspace(0.5, 2.5, 10), [-1] * 10, [0.05] * 10)},
             "table8": {"impact": load_sweep(impact_chaos_until, impact_chaos_from),
                        "impact-free": load_sweep(free_chaos_until)},
             "table9": {"impact": damping}}
@@ -164,7 +156,7 @@ def _statements(monkeypatch, pair, impact_chaos_until, free_chaos_until, heavy_c
     def fake_sweep(model, base, vary, values, **kwargs):
         asked.update(base=base, vary=vary, values=values, **kwargs)
         chaotic = [heavy_chaotic and i == 3 for i in range(len(values))]
-        return [_result(vary, values, [-1 if c else 1 for c in chaotic], [0.05 if c else -0.1 for c in chaotic])]
+        return [sweep_result(vary, values, [-1 if c else 1 for c in chaotic], [0.05 if c else -0.1 for c in chaotic])]
 
     monkeypatch.setattr(bif, "sweep", fake_sweep)
     s = bif.statement_checks(pair, runs, 10, 30, 12, 1)

@@ -25,10 +25,10 @@ from report_section_helpers import (
     M,
     assert_presentable,
     by_quantity,
+    sweep_result,
 )
 
 from geardyn.analysis import boundary as analysis_boundary
-from geardyn.analysis.sweep import SweepResult
 from geardyn.dynamics.readings import Reading
 from geardyn.parameters.paper import PAPER_POWER_W
 from geardyn.physics.operating import OperatingPoint
@@ -363,23 +363,15 @@ def test_strict_rows_table_lists_each_match_under_its_column():
         ("impact-free system: our transitions no paper row matches", 1.0)]
 
 
-def _result(vary, values, period, tle):
-    n = len(values)
-    return SweepResult(vary=vary, values=np.asarray(values, float), poincare=np.zeros((n, 4, 2)),
-                       period=np.asarray(period), tle=np.asarray(tle, float), status=np.zeros(n, int),
-                       impacts_per_period=np.zeros(n), double_zone_share=np.full(n, np.nan),
-                       state_fractions=np.zeros((n, 3)), response=np.zeros((n, 6)), direction="fixed")
-
-
 def test_damping_statement_quotes_the_periods_at_the_largest_damping(pair, monkeypatch):
     """4.7's evidence: the periods at the three largest of ten damping values, here 2, 4, 8."""
     loads = np.linspace(0.0, 0.2, 10)
-    periodic = _result("load", loads, [1] * 10, [-0.1] * 10)
-    runs = {"table7": {"impact": _result("omega", np.linspace(0.5, 2.5, 10), [1] * 10, [-0.1] * 10)},
+    periodic = sweep_result("load", loads, [1] * 10, [-0.1] * 10)
+    runs = {"table7": {"impact": sweep_result("omega", np.linspace(0.5, 2.5, 10), [1] * 10, [-0.1] * 10)},
             "table8": {"impact": periodic, "impact-free": periodic},
-            "table9": {"impact": _result("damping", np.linspace(0, 1, 10), [1] * 7 + [2, 4, 8], [-0.1] * 10)}}
+            "table9": {"impact": sweep_result("damping", np.linspace(0, 1, 10), [1] * 7 + [2, 4, 8], [-0.1] * 10)}}
     monkeypatch.setattr(bif, "sweep", lambda model, base, vary, values, **kw: [
-        _result(vary, values, [1] * len(values), [-0.1] * len(values))])
+        sweep_result(vary, values, [1] * len(values), [-0.1] * len(values))])
     s = bif.statement_checks(pair, runs, 10, 30, 12, 1)
     c = next(c for c in s.checks if c.statement == "4.7: at large damping the impact system is periodic")
     assert c.confirmed is True

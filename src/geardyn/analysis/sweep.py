@@ -28,7 +28,7 @@ from pathlib import Path
 
 import numpy as np
 
-from geardyn.analysis.classify import classify
+from geardyn.analysis.classify import chaotic, classify
 from geardyn.analysis.store import ChunkStore, chunk_folder
 from geardyn.analysis.summary import (
     RESPONSE_FIELDS,
@@ -247,6 +247,23 @@ def pool_of(executor):
         pool.shutdown(cancel_futures=True)
 
 
+def cluster_executor(scheduler: str) -> Executor:
+    """The executor of the Dask cluster whose scheduler is at ``scheduler`` (such as
+    tcp://host:8786; needs ``dask[distributed]``); an address that is not one, or a
+    scheduler that cannot be reached in 10 s, is ``InvalidParameter("scheduler")``."""
+    if not scheduler.strip() or any(c.isspace() for c in scheduler):
+        raise InvalidParameter("scheduler", f"must be a scheduler address such as tcp://host:8786, got {scheduler!r}")
+    try:
+        from dask.distributed import Client
+    except ImportError:
+        raise InvalidParameter("scheduler", "needs dask[distributed]: pip install 'geardyn[dask]'") from None
+    try:
+        return Client(scheduler, timeout=10).get_executor()
+    except (OSError, ValueError, TypeError, TimeoutError) as exc:
+        reason = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        raise InvalidParameter("scheduler", f"cannot reach a Dask scheduler at {scheduler!r}: {reason}") from None
+
+
 def sweep(model: Model, base: DimensionlessParameters, vary: str, values: Sequence[float], transient: int = 300,
           samples: int = 100, lyapunov: bool = False, continuation: str | None = None,
           executor: Executor | int | None = None, chunk_size: int = 16,
@@ -310,6 +327,15 @@ class MapResult:
                 "period": _periods(self.period), "tle": _exponents(self.tle),
                 "impacts_per_period": self.impacts_per_period.tolist(),
                 "state_fractions": self.state_fractions.tolist(), "status": self.status.tolist()}
+
+    def tally(self) -> dict:
+        """How the grid's points came out: periodic, chaotic (no period, TLE above the
+        threshold of :func:`~geardyn.analysis.classify.chaotic`), failed (status not ok),
+        and the largest top Lyapunov exponent (per unit tau; None without one)."""
+        exponents = self.tle[np.isfinite(self.tle)]
+        return {"periodic": int(np.sum(self.period > 0)), "chaotic": int(np.sum(chaotic(self.period, self.tle))),
+                "failed": int(np.sum(self.status != 0)),
+                "largest_tle": float(exponents.max()) if exponents.size else None}
 
 
 #: The row fields a map keeps.

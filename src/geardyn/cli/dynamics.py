@@ -5,7 +5,6 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Annotated
 
-import numpy as np
 import typer
 
 from geardyn.cli.app import (
@@ -65,9 +64,7 @@ def simulate(ctx: typer.Context, model: Annotated[ModelChoice, typer.Option(help
              as_json: JsonOpt = False, overwrite: OverwriteOpt = False) -> None:
     """One trajectory: phase portrait, Poincare map, force-time diagram, period, boundary impacts.
     Defaults: the paper's Case 1 (F 0.5, omega 1.2, xi 0.05, eps 0.12). rtol 1e-10."""
-    from geardyn.analysis.spectrum import mesh_harmonics, spectrum
-    from geardyn.dynamics.codes import StartState, Status
-    from geardyn.dynamics.models import start_point
+    from geardyn.dynamics.codes import Status
     from geardyn.io.runs import trajectory_run
 
     options, origin = ModelOptions.of(shared), initial_state(x0, start_state)
@@ -80,40 +77,23 @@ def simulate(ctx: typer.Context, model: Annotated[ModelChoice, typer.Option(help
     _claim(out_target, *plot_targets.values(), overwrite=overwrite)
     (m,) = build_models(model.value, options, _config(config).gear_pair()).values()
     params, operating = _parameters(ctx, m, shared, load=load, omega=omega, damping=damping, error=error, backlash=backlash)
-    start = start_point(m, params, origin) if isinstance(origin, StartState) else origin
-    tr, summary = trajectory_run(m, params, periods=periods, transient=transient, x0=start,
-                                 integration=_integration(rtol), lyapunov=lyapunov, out=out_target,
-                                 pair_source=_pair_source(config), operating_point=operating)
-    payload = summary.record() | ({} if operating is None else {"operating_point": operating.record()})
-    speed = _speed_row(m, params.omega, payload)
-    si_rows = []
-    if operating is not None:
-        from geardyn.analysis.physical import si_results
-
-        payload["si"] = si = si_results(tr, operating.half_backlash_m, operating.force_unit_N)
-        si_rows = [("dynamic transmission error (mean, RMS, peak to peak)",
-                    f"{si['dte_mean_um']:.4g}, {si['dte_rms_um']:.4g}, {si['dte_pp_um']:.4g} um"),
-                   ("dynamic mesh force (mean, largest)", f"{si['mesh_force_mean_N']:.5g}, {si['mesh_force_max_N']:.5g} N"),
-                   ("dynamic factor (largest mesh force / static load)", f"{si['dynamic_factor']:.4f}"),
-                   ("largest boundary impact force", "-" if si["boundary_impact_force_max_N"] is None
-                    else f"{si['boundary_impact_force_max_N']:.5g} N")]
-    length, unit = (1.0, "b_c") if operating is None else (operating.half_backlash_m * 1e6, "um")
-    complete = tr.status == Status.OK                   # a failed run has no steady response to analyse
-    orders, amplitude = spectrum(tr) if complete else (np.zeros(0), np.zeros(0))
-    payload["spectrum"] = {"unit": unit, "mesh_harmonics": [a * length for a in mesh_harmonics(orders, amplitude)]
-                           if complete else None}
+    run = trajectory_run(m, params, periods=periods, transient=transient, x0=origin, integration=_integration(rtol),
+                         lyapunov=lyapunov, out=out_target, pair_source=_pair_source(config), operating_point=operating)
+    tr, summary, payload = run.trajectory, run.summary, run.record()
+    length, unit = run.length
     if out_target is not None:
         payload["out"] = str(out_file)
     if plot_targets:
         from geardyn.plotting import dynamics as figs
 
-        mesh_hz = None if operating is None else operating.point.speed_rpm / 60.0 * m.excitation.pair.pinion.teeth
         factories = {"phase": lambda: figs.phase_figure({f"{m.name} model": tr}), "poincare": lambda: figs.poincare_figure(tr),
                      "force": lambda: figs.force_time_figure(tr), "time": lambda: figs.time_history_figure(tr),
-                     "spectrum": lambda: figs.spectrum_figure(orders, amplitude * length, unit, mesh_hz)}
+                     "spectrum": lambda: figs.spectrum_figure(run.orders, run.amplitude * length, unit,
+                                                              run.mesh_frequency_hz)}
         _plots([(plot_targets[k], factories[k]) for k in plot_targets])
         payload["plots"] = [str(t.path) for t in plot_targets.values()]
-    steady, whole = summary.steady_state_cycles, summary.impacts
+    steady, whole, si = summary.steady_state_cycles, summary.impacts, run.si
+    harmonics = payload["spectrum"]["mesh_harmonics"]
     rows = [("status", payload["status"]), ("motion", summary.motion),
             ("steady state after", "-" if steady is None else f"{steady} cycles ({summary.pinion_rotations:.2f} pinion rotations)"),
             ("boundary impacts (surface / back)", f"{whole.count['surface']} / {whole.count['back']}"),
@@ -121,9 +101,17 @@ def simulate(ctx: typer.Context, model: Annotated[ModelChoice, typer.Option(help
             ("longest run of mesh cycles with an impact",
              f"{whole.longest_cycle_run['surface']} / {whole.longest_cycle_run['back']}"),
             ("last Poincare point", "x = {:.6f}, v = {:.6f}".format(*summary.last_state)),
-            ("DTE at the mesh harmonics 1-5", ", ".join(f"{a:.3g}" for a in payload["spectrum"]["mesh_harmonics"])
-             + f" {unit}" if complete else "-"),
-            ("integrator steps", str(tr.counts["steps"])), speed, *_operating_row(operating), *si_rows]
+            ("DTE at the mesh harmonics 1-5", "-" if tr.status != Status.OK
+             else ", ".join(f"{a:.3g}" for a in harmonics) + f" {unit}"),
+            ("integrator steps", str(tr.counts["steps"])), _speed_row(params.omega, payload),
+            *_operating_row(operating)]
+    if si is not None:
+        rows += [("dynamic transmission error (mean, RMS, peak to peak)",
+                  f"{si['dte_mean_um']:.4g}, {si['dte_rms_um']:.4g}, {si['dte_pp_um']:.4g} um"),
+                 ("dynamic mesh force (mean, largest)", f"{si['mesh_force_mean_N']:.5g}, {si['mesh_force_max_N']:.5g} N"),
+                 ("dynamic factor (largest mesh force / static load)", f"{si['dynamic_factor']:.4f}"),
+                 ("largest boundary impact force", "-" if si["boundary_impact_force_max_N"] is None
+                  else f"{si['boundary_impact_force_max_N']:.5g} N")]
     if summary.tle is not None:
         rows.append(("top Lyapunov exponent", f"{summary.tle:.5f} per unit tau"))
     _emit(payload, as_json, _table(f"{m.name} model", None, rows))
@@ -146,30 +134,19 @@ def orbit(ctx: typer.Context, model: Annotated[ModelChoice, typer.Option(help="i
           as_json: JsonOpt = False) -> None:
     """A periodic orbit by Newton shooting: its point, Floquet multipliers and stability.
     Defaults: the paper's Case 1 (F 0.5, omega 1.2, xi 0.05, eps 0.12)."""
-    from geardyn.analysis.orbits import periodic_orbit
-    from geardyn.dynamics.codes import StartState
-    from geardyn.dynamics.models import start_point
+    from geardyn.io.runs import orbit_run
 
     options, origin = ModelOptions.of(shared), initial_state(x0, start_state)
     (m,) = build_models(model.value, options, _config(config).gear_pair()).values()
     params, operating = _parameters(ctx, m, shared, load=load, omega=omega, damping=damping, error=error, backlash=backlash)
-    if isinstance(origin, StartState):
-        found = periodic_orbit(m, params, period, settle=transient, start=start_point(m, params, origin))
-    else:
-        found = periodic_orbit(m, params, period, x0=origin)
-    payload = found.record() | ({} if operating is None else {"operating_point": operating.record()})
-    si_rows = []
-    if operating is not None and found.converged:
-        from geardyn.analysis.physical import si_results
-        from geardyn.dynamics.simulate import simulate
-
-        tr = simulate(m, params, periods=period, transient=0, x0=found.point)
-        payload["si"] = si = si_results(tr, operating.half_backlash_m, operating.force_unit_N)
-        si_rows = [("DTE over the orbit (RMS, peak to peak)", f"{si['dte_rms_um']:.4g}, {si['dte_pp_um']:.4g} um"),
-                   ("dynamic factor over the orbit", f"{si['dynamic_factor']:.4f}")]
+    run = orbit_run(m, params, period, origin, transient=transient, operating_point=operating)
+    found, si, payload = run.orbit, run.si, run.record()
     rows = [("converged", f"{found.converged} ({found.iterations} Newton steps, residual {found.residual:.2e})"),
             ("point (x, v)", "{:.10f}, {:.10f}".format(*found.point)),
             *((f"Floquet multiplier {i + 1}", f"{mu.real:.6f} {mu.imag:+.6f}i (|mu| = {abs(mu):.6f})")
               for i, mu in enumerate(found.multipliers)),
-            ("stable", str(found.stable)), _speed_row(m, params.omega, payload), *_operating_row(operating), *si_rows]
+            ("stable", str(found.stable)), _speed_row(params.omega, payload), *_operating_row(operating)]
+    if si is not None:
+        rows += [("DTE over the orbit (RMS, peak to peak)", f"{si['dte_rms_um']:.4g}, {si['dte_pp_um']:.4g} um"),
+                 ("dynamic factor over the orbit", f"{si['dynamic_factor']:.4f}")]
     _emit(payload, as_json, _table(f"period-{period} orbit, {m.name} model", None, rows))

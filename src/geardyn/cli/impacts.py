@@ -31,7 +31,7 @@ from geardyn.cli.options import (
 from geardyn.cli.shared import (
     RestitutionOpt,
 )
-from geardyn.parameters.calibration import DEFAULT_STIFFNESS, restitution_for
+from geardyn.parameters.calibration import DEFAULT_STIFFNESS
 from geardyn.parameters.paper import PAPER_POWER_W
 from geardyn.physics.contact import EXPONENTS, ContactStiffness
 from geardyn.physics.errors import InvalidParameter
@@ -72,12 +72,7 @@ def impact(method: Annotated[MethodChoice, typer.Option(help="energy (paper 3.2)
            out_file: TableOpt = None, as_json: JsonOpt = False, plot: PlotOpt = None,
            overwrite: OverwriteOpt = False) -> None:
     """Peak impact force and impact duration (Table 2)."""
-    from geardyn.physics.contact import ContactLaw, palmgren_coefficient
-    from geardyn.physics.impact import (
-        energy_impact,
-        energy_impact_history,
-        impulse_impact,
-    )
+    from geardyn.parameters.impacts import impact_table
 
     method = method.value
     if method == "impulse":           # the impulse method is elastic Hertz contact with its own coefficient
@@ -85,41 +80,18 @@ def impact(method: Annotated[MethodChoice, typer.Option(help="energy (paper 3.2)
                   exponent=exponent, stiffness=stiffness, integrate=integrate)
     plot_target, out_target = _target(plot, "plot", "plot"), _target(out_file, "table")
     _claim(plot_target, out_target, overwrite=overwrite)
-    exponent = (exponent or ExponentChoice.LINE).value
-    source = stiffness or DEFAULT_STIFFNESS
     speeds = _velocities(velocity)
-    gp = _config(config).gear_pair()
-    hysteresis, e, cal = restitution_for(law, restitution, source)
-    mass = gp.equivalent_mass
-    histories = {}
-    if method == "impulse":
-        k = cal.impulse_stiffness
-        results = [impulse_impact(k, mass, v) for v in speeds]
-        payload = {"method": "impulse", "contact_stiffness": k, "exponent": EXPONENTS["point"]}
-    else:
-        from geardyn.parameters.calibration import table2_contact_stiffness
-
-        n = EXPONENTS[exponent]
-        k = palmgren_coefficient(gp, n) if source is ContactStiffness.PALMGREN else table2_contact_stiffness(gp, source)
-        contact = ContactLaw(k, n, e, hysteresis)
-        if integrate or plot is not None:
-            histories = {f"{v:g} m/s": energy_impact_history(contact, mass, v) for v in speeds}
-        results = ([h.result for h in histories.values()] if integrate
-                   else [energy_impact(contact, mass, v) for v in speeds])
-        payload = {"method": "energy", "restitution": e, "law": hysteresis.value, "exponent": n,
-                   "contact_stiffness": k, "contact_stiffness_source": source.value, "integrated": integrate}
-    rows = [r.record() for r in results]
-    payload.update({"equivalent_mass_kg": mass, "rows": rows})
-    if len(rows) == 1:
-        payload.update(rows[0])
+    found = impact_table(_config(config).gear_pair(), method, speeds, law=law, restitution=restitution,
+                         stiffness=stiffness, exponent=(exponent or ExponentChoice.LINE).value, integrate=integrate,
+                         histories=plot is not None)
+    payload = found.record()
+    rows = payload["rows"]
     _table_file(out_target, rows, payload)
 
     def figure():
-        from geardyn.physics.impact import energy_impact_history as history
         from geardyn.plotting.meshing import impact_history_figure
 
-        return impact_history_figure(histories or {f"{v:g} m/s (elastic Hertz contact of the impulse method)":
-                                                   history(ContactLaw(k, 1.5, 1.0), mass, v) for v in speeds})
+        return impact_history_figure(found.histories)
 
     _plot(figure, plot_target)
     table = _table(f"{method} method",
@@ -140,35 +112,19 @@ def switching(speed: Annotated[float, typer.Option(help="pinion speed (r/min)")]
               out_file: TableOpt = None, as_json: JsonOpt = False, plot: PlotOpt = None,
               overwrite: OverwriteOpt = False) -> None:
     """The seven stages of a meshing cycle and the four switching impact forces (Tables 3-5)."""
+    from geardyn.parameters.impacts import switching_cycle
     from geardyn.physics.operating import OperatingPoint
-    from geardyn.physics.switching import (
-        cycle_force,
-        switching_impacts,
-        switching_instants,
-    )
+    from geardyn.physics.switching import cycle_force, switching_instants
 
     plot_target, out_target = _target(plot, "plot", "plot"), _target(out_file, "table")
     _claim(plot_target, out_target, overwrite=overwrite)
     cfg = _config(config)
     gp = cfg.gear_pair()
     op = OperatingPoint(speed, power)
-    hysteresis, e, _ = restitution_for(law, restitution, stiffness)
-    cycle = switching_impacts(gp, op, e, hysteresis, stiffness=stiffness, reading=reading,
-                              lubrication=cfg.lubrication_model())
-    pct = cycle.stage_percentages
-    payload = {
-        "speed_rpm": speed, "power_W": power, "restitution": e, "law": hysteresis.value, "reading": reading.value,
-        "stages": [{"name": k, "duration_us": v * 1e6, "percent": pct[k]} for k, v in cycle.stage_durations.items()],
-        "peak_force_N": {k: i.peak_force for k, i in cycle.impacts.items()},
-        "impact_force_N": {k: i.impact.peak_force for k, i in cycle.impacts.items()},
-        "force_mutation_N": {k: i.mutation for k, i in cycle.impacts.items()},
-        "approach_velocity_m_per_s": {k: i.impact.velocity_in for k, i in cycle.impacts.items()},
-        "impact_duration_us": {k: i.impact.duration * 1e6 for k, i in cycle.impacts.items()},
-    }
-    impact_keys = [k for k in payload if k.endswith(("_N", "_m_per_s", "_us")) and isinstance(payload[k], dict)]
-    _table_file(out_target, [{"stage": st["name"], "duration_us": st["duration_us"], "percent": st["percent"],
-                              **{key: payload[key].get(st["name"].removesuffix("_impact"), "") for key in impact_keys}}
-                             for st in payload["stages"]], payload)
+    cycle = switching_cycle(gp, op, law=law, restitution=restitution, stiffness=stiffness, reading=reading,
+                            lubrication=cfg.lubrication_model())
+    payload = cycle.record()
+    _table_file(out_target, cycle.stage_rows(), payload)
 
     def figure():
         from geardyn.plotting.meshing import cycle_force_figure
@@ -178,9 +134,9 @@ def switching(speed: Annotated[float, typer.Option(help="pinion speed (r/min)")]
                                   {label: switching_instants(gp, op)})
 
     _plot(figure, plot_target)
-    peaks = {f"{k}_impact": i.peak_force for k, i in cycle.impacts.items()}
+    peaks = {f"{k}_impact": v for k, v in payload["peak_force_N"].items()}
     table = _table(f"meshing cycle at {speed:g} r/min, {power:g} W",
                    ["stage", "duration (us)", "share (%)", "peak force (N)"],
-                   [(k.replace("_", " "), f"{v * 1e6:.4f}", f"{pct[k]:.4f}", f"{peaks[k]:.3f}" if k in peaks else "")
-                    for k, v in cycle.stage_durations.items()])
+                   [(st["name"].replace("_", " "), f"{st['duration_us']:.4f}", f"{st['percent']:.4f}",
+                     f"{peaks[st['name']]:.3f}" if st["name"] in peaks else "") for st in payload["stages"]])
     _emit(payload, as_json, table)

@@ -21,7 +21,6 @@ from geardyn.cli.options import (
     MODEL_OPTIONS,
     shared_options,
 )
-from geardyn.parameters.calibration import restitution_for
 from geardyn.physics.errors import InvalidParameter, check_count
 
 RestitutionOpt = Annotated[float | None, typer.Option("--restitution", help="coefficient of restitution in (0, 1] (default: the calibrated one)")]
@@ -51,22 +50,12 @@ class _Bar:
 
 def _executor(workers: int | None, scheduler: str | None):
     """The executor of a sweep: ``workers`` local processes (default 1), or a Dask cluster's."""
-    from geardyn.analysis.sweep import MAX_WORKERS
+    from geardyn.analysis.sweep import MAX_WORKERS, cluster_executor
 
     if scheduler is None:
         return check_count("workers", 1 if workers is None else workers, 1, MAX_WORKERS)
     _not_with("with --scheduler (the cluster's workers do the work)", workers=workers)
-    if not scheduler.strip() or any(c.isspace() for c in scheduler):
-        raise InvalidParameter("scheduler", f"must be a scheduler address such as tcp://host:8786, got {scheduler!r}")
-    try:
-        from dask.distributed import Client
-    except ImportError:
-        raise InvalidParameter("scheduler", "needs dask[distributed]: pip install 'geardyn[dask]'") from None
-    try:
-        return Client(scheduler, timeout=10).get_executor()
-    except (OSError, ValueError, TypeError, TimeoutError) as exc:
-        reason = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-        raise InvalidParameter("scheduler", f"cannot reach a Dask scheduler at {scheduler!r}: {reason}") from None
+    return cluster_executor(scheduler)
 
 
 #: The options of a physical operating point (the fields of :class:`OperatingPointSI`, by
@@ -83,24 +72,20 @@ def _parameters(ctx: typer.Context, model, shared: dict, **numbers: float) -> tu
     and the model options), ``ctx`` its typer context (which tells an option typed from its
     default). An operating point is refused beside any dimensionless number given on the
     command line."""
-    from geardyn.parameters.dimensionless import DimensionlessParameters
-    from geardyn.parameters.operating_point import OperatingPointSI, at_operating_point
+    from geardyn.parameters.operating_point import OperatingPointSI, parameters_at
 
     given = {field: shared[name] for name, field in PHYSICAL.items() if shared[name] is not None}
-    if not given:
-        _, e, _ = restitution_for(shared["law"], shared["restitution"], shared["impact_stiffness"])
-        return DimensionlessParameters(**numbers, restitution=e), None
-    for name in numbers:
-        if getattr(ctx.get_parameter_source(name), "name", None) == "COMMANDLINE":
-            raise InvalidParameter(name, "give the dimensionless numbers or a physical operating point "
-                                         "(--speed ...), not both")
-    for name in ("speed", "backlash_um"):
-        if PHYSICAL[name] not in given:
-            raise InvalidParameter(name, f"the operating point needs --{name.replace('_', '-')}")
-    at = at_operating_point(model.excitation.pair, OperatingPointSI(**given), restitution=shared["restitution"],
-                            law=shared["law"], impact_stiffness=shared["impact_stiffness"],
-                            coupling=model.excitation.coupling)
-    return at.params, at
+    if given:
+        for name in numbers:
+            if getattr(ctx.get_parameter_source(name), "name", None) == "COMMANDLINE":
+                raise InvalidParameter(name, "give the dimensionless numbers or a physical operating point "
+                                             "(--speed ...), not both")
+        for name in ("speed", "backlash_um"):
+            if PHYSICAL[name] not in given:
+                raise InvalidParameter(name, f"the operating point needs --{name.replace('_', '-')}")
+    return parameters_at(model.excitation.pair, numbers, OperatingPointSI(**given) if given else None,
+                         restitution=shared["restitution"], law=shared["law"],
+                         impact_stiffness=shared["impact_stiffness"], coupling=model.excitation.coupling)
 
 
 def _operating_row(operating) -> list[tuple[str, str]]:
@@ -112,15 +97,10 @@ def _operating_row(operating) -> list[tuple[str, str]]:
              f"F = {d.load:.6g}, omega = {d.omega:.6g}, xi = {d.damping:.6g}, eps = {d.error:.6g}")]
 
 
-def _speed_row(model, omega: float, payload: dict) -> tuple[str, str]:
-    """The pinion speed of ``omega`` for the model's pair, put into ``payload``
-    (``pinion_speed_rpm``) and as a table row: with the paper's inertias (kg mm^2) the
-    dimensionless cases lie at millions of r/min, which a user should see."""
-    from geardyn.parameters.dimensionless import pinion_speed_rpm
-
-    ex = model.excitation
-    payload["pinion_speed_rpm"] = rpm = pinion_speed_rpm(ex.pair, omega, ex.coupling)
-    return f"pinion speed at omega = {omega:g}", f"{rpm:.4g} r/min (mesh frequency / natural frequency of this pair)"
+def _speed_row(omega: float, payload: dict) -> tuple[str, str]:
+    """The table row of a run's pinion speed (its record's ``pinion_speed_rpm``) at ``omega``."""
+    return (f"pinion speed at omega = {omega:g}",
+            f"{payload['pinion_speed_rpm']:.4g} r/min (mesh frequency / natural frequency of this pair)")
 
 
 def _integration(rtol: float):

@@ -25,6 +25,7 @@ from geardyn.cli.shared import (
     _Bar,
     _executor,
 )
+from geardyn.io.files import write_new_text
 from geardyn.io.outputs import Target
 from geardyn.parameters.config import pair_names, template
 from geardyn.physics.errors import InvalidParameter
@@ -85,14 +86,7 @@ def init(path: Annotated[Path, typer.Argument(help="the new gear-pair file to wr
     """Write a commented gear-pair file to edit, for --config."""
     if path.suffix.lower() != ".toml":
         raise InvalidParameter("path", f"must name a .toml file, got {str(path)!r}")
-    text = template(start)
-    if not path.parent.is_dir():
-        raise InvalidParameter("path", f"{path.parent} is not a folder")
-    try:
-        with path.open("x", encoding="utf-8") as f:              # a new file only: never one of the user's
-            f.write(text)
-    except FileExistsError:
-        raise InvalidParameter("path", f"{path} exists: init writes a new file only (choose another name)") from None
+    write_new_text(path, template(start))
     _emit({"written": str(path), "pair": start}, as_json,
           _table("gear pair file", None, [("written", str(path)), ("from the pair", start),
                                           ("use it with", f"--config {path}")]))

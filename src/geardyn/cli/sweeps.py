@@ -6,7 +6,6 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Annotated
 
-import numpy as np
 import typer
 from rich.console import Group
 
@@ -74,47 +73,27 @@ def continuation(ctx: typer.Context, vary: Annotated[VaryChoice, typer.Option(he
                  plot: PlotOpt = None, as_json: JsonOpt = False, overwrite: OverwriteOpt = False) -> None:
     """Branches of periodic orbits over one parameter, with their bifurcations located and the
     period-doubling cascade followed. Defaults: Table 7's base point (F 0.1, omega 1.2, xi 0.15, eps 0.2)."""
-    from geardyn.analysis.continuation import cascade
-    from geardyn.dynamics.simulate import check_state
+    from geardyn.io.sweep_runs import continuation_run
 
     options = ModelOptions.of(shared)
     plot_target = _target(plot, "plot", "plot")
     _claim(plot_target, overwrite=overwrite)
     (m,) = build_models(model.value, options, _config(config).gear_pair()).values()
     base, operating = _parameters(ctx, m, shared, load=load, omega=omega, damping=damping, error=error, backlash=backlash)
-    if max_period < period:
-        raise InvalidParameter("max_period", f"must be at least --period ({period}), got {max_period}")
-    brute = None
-    if sweep_values is not None:
-        from geardyn.analysis.sweep import axis, sweep
-
-        (brute,) = sweep(m, base, vary.value, axis(min(start, stop), max(start, stop), sweep_values))
-    branches = cascade(m, base, vary.value, start, stop, period, x0=None if x0 is None else check_state(x0),
-                       max_period=max_period)
-    found = sorted((b for branch in branches for b in branch.bifurcations), key=lambda b: (b.value, b.period))
-    payload = {"vary": vary.value, "branches": [b.record() for b in branches], "bifurcations": [b.record() for b in found]}
-    rpm_per_omega = None
-    if operating is not None:
-        payload["operating_point"] = operating.record()
-        if vary is VaryChoice.OMEGA:                      # an engineer reads the bifurcations in r/min
-            from geardyn.parameters.dimensionless import pinion_speed_rpm
-
-            rpm_per_omega = pinion_speed_rpm(m.excitation.pair, 1.0, m.excitation.coupling)
-            for record in payload["bifurcations"]:
-                record["speed_rpm"] = record["value"] * rpm_per_omega
-    if brute is not None:
-        payload["sweep"] = brute.record()
+    run = continuation_run(m, base, vary.value, start, stop, period=period, x0=x0, max_period=max_period,
+                           sweep_values=sweep_values, operating_point=operating)
+    payload, rpm_per_omega = run.record(), run.rpm_per_omega
 
     def figure():
         from geardyn.plotting.sweeps import branches_figure
 
-        return branches_figure(branches, vary.value, m.name, brute, rpm_per_omega)
+        return branches_figure(run.branches, vary.value, m.name, run.brute, rpm_per_omega)
 
     _plot(figure, plot_target)
     rows = [(f"period-{b.period} branch", f"{b.values.size} points, {int(b.stable.sum())} stable; {b.end}")
-            for b in branches]
+            for b in run.branches]
     rows += [(f"{b.kind} (period {b.period})", f"{vary.value} = {b.value:.8f}"
-              + ("" if rpm_per_omega is None else f" ({b.value * rpm_per_omega:.6g} r/min)")) for b in found]
+              + ("" if rpm_per_omega is None else f" ({b.value * rpm_per_omega:.6g} r/min)")) for b in run.bifurcations]
     rows += _operating_row(operating)
     _emit(payload, as_json, _table(f"branches over {vary.value}, {m.name} model", None, rows))
 
@@ -142,7 +121,7 @@ def bifurcation(ctx: typer.Context, model: Annotated[ModelsChoice, typer.Option(
                 plot: PlotOpt = None, as_json: JsonOpt = False, overwrite: OverwriteOpt = False) -> None:
     """Bifurcation and top Lyapunov exponent diagrams over one parameter. Defaults: Table 7's base point (F 0.1, omega 1.2, xi 0.15, eps 0.2). rtol 1e-9."""
     from geardyn.analysis.sweep import axis
-    from geardyn.io.runs import bifurcation_run
+    from geardyn.io.sweep_runs import bifurcation_study
 
     options, origin = ModelOptions.of(shared), initial_state(x0, start_state)
     values = axis(start, stop, num)
@@ -151,44 +130,20 @@ def bifurcation(ctx: typer.Context, model: Annotated[ModelsChoice, typer.Option(
     executor = _executor(workers, scheduler)
     models = build_models(model.value, options, _config(config).gear_pair())
     base, operating = _parameters(ctx, next(iter(models.values())), shared, load=load, omega=omega, damping=damping, error=error, backlash=backlash)
-    field, swept, rpm_per_omega = vary.value, values, None
-    if vary is SweepChoice.SPEED:
-        field, swept, rpm_per_omega = "omega", *_speeds(values, operating, next(iter(models.values())))
     directions = 2 if continuation is ContinuationChoice.BOTH else 1
     with _Bar(num * directions * len(models), f"bifurcation over {vary.value}", as_json) as advance:
-        results = bifurcation_run(models, base, field, swept, out=out_target, pair_source=_pair_source(config),
-                                  operating_point=operating, transient=transient, samples=samples,
-                                  lyapunov=lyapunov, continuation=continuation and continuation.value,
-                                  executor=executor, progress=advance, x0=origin, integration=_integration(rtol))
-    payload = {"vary": vary.value, "values": values.tolist(),
-               "models": {name: [r.record() for r in runs] for name, runs in results.items()}}
-    if rpm_per_omega is not None:
-        payload["omega_values"] = swept.tolist()
-        for t in (t for runs in payload["models"].values() for r in runs for t in r["transitions"]):
-            t["speed_rpm"] = t["value"] * rpm_per_omega
-    if refine:
-        _refine(models, base, results, payload["models"])
-    if operating is not None:
-        from geardyn.analysis.physical import sweep_si
-
-        payload["operating_point"] = operating.record()
-        for name, runs in results.items():
-            for r, record in zip(runs, payload["models"][name]):
-                record["si"] = sweep_si(r, base, operating)
-    name = next(iter(models))
-    first = payload["models"][name][0]
-    payload.update({key: first[key] for key in ("period", "tle", "motion", "transitions")})
-    if directions == 2:
-        from geardyn.analysis.response import hysteresis
-
-        payload["hysteresis"] = {name: [list(h) for h in hysteresis(*runs, "x_rms")] for name, runs in results.items()}
+        run = bifurcation_study(models, base, vary.value, values, refine=refine, operating_point=operating,
+                                out=out_target, pair_source=_pair_source(config), transient=transient, samples=samples,
+                                lyapunov=lyapunov, continuation=continuation and continuation.value,
+                                executor=executor, progress=advance, x0=origin, integration=_integration(rtol))
+    payload, rpm_per_omega = run.record(), run.rpm_per_omega
     if out_target is not None:
         payload["out"] = str(out_file)
 
     def figure():
         from geardyn.plotting.sweeps import bifurcation_figure
 
-        return bifurcation_figure(results, field, rpm_per_omega, base)
+        return bifurcation_figure(run.results, run.field, rpm_per_omega, base)
 
     _plot(figure, plot_target)
     tables = []
@@ -230,102 +185,42 @@ def response(ctx: typer.Context, model: Annotated[ModelChoice, typer.Option(help
              plot: PlotOpt = None, as_json: JsonOpt = False, overwrite: OverwriteOpt = False) -> None:
     """Frequency response: RMS and peak-to-peak dynamic transmission error and dynamic factor
     per value, followed up and down, with the jumps and the hysteresis. Defaults: Table 7's base point (F 0.1, omega 1.2, xi 0.15, eps 0.2). rtol 1e-9."""
-    from geardyn.analysis.physical import sweep_si
-    from geardyn.analysis.response import hysteresis, jumps
     from geardyn.analysis.sweep import axis
-    from geardyn.io.runs import bifurcation_run
+    from geardyn.io.sweep_runs import response_study
 
     options, origin = ModelOptions.of(shared), initial_state(x0, start_state)
     values = axis(start, stop, num)
     out_target, plot_target = _target(out_file, "sweep"), _target(plot, "plot", "plot")
     _claim(out_target, plot_target, overwrite=overwrite)
     executor = _executor(workers, scheduler)
-    models = build_models(model.value, options, _config(config).gear_pair())
-    (m,) = models.values()
+    (m,) = build_models(model.value, options, _config(config).gear_pair()).values()
     base, operating = _parameters(ctx, m, shared, load=load, omega=omega, damping=damping, error=error, backlash=backlash)
-    swept, scale = values, 1.0
-    if vary is ResponseChoice.SPEED:
-        swept, scale = _speeds(values, operating, m)
     with _Bar(num * (2 if direction is ContinuationChoice.BOTH else 1), f"response over {vary.value}", as_json) as advance:
-        (runs,) = bifurcation_run(models, base, "omega", swept, out=out_target, pair_source=_pair_source(config),
-                                  operating_point=operating, title="frequency response", transient=transient,
-                                  samples=samples, continuation=direction.value, executor=executor, progress=advance,
-                                  x0=origin, integration=_integration(rtol)).values()
-    curves = []
-    for r in runs:
-        record = r.record()
-        found = jumps(r, "x_rms")
-        for j in found:
-            j["value"] *= scale
-        record.update(values=(r.values * scale).tolist(), jumps=found)
-        if operating is not None:
-            record["si"] = sweep_si(r, base, operating)
-        curves.append(record)
-    ranges = [(a * scale, b * scale) for a, b in hysteresis(*runs, "x_rms")] if len(runs) == 2 else []
-    payload = {"vary": vary.value, "values": values.tolist(), "directions": curves,
-               "hysteresis": [list(h) for h in ranges]}
-    if vary is ResponseChoice.SPEED:
-        payload["omega_values"] = swept.tolist()
-    if operating is not None:
-        payload["operating_point"] = operating.record()
+        run = response_study(m, base, vary.value, values, direction=direction.value, operating_point=operating,
+                             out=out_target, pair_source=_pair_source(config), transient=transient, samples=samples,
+                             executor=executor, progress=advance, x0=origin, integration=_integration(rtol))
+    payload, ranges, (_, unit) = run.record(), run.ranges, run.length
     if out_target is not None:
         payload["out"] = str(out_file)
-    length, unit = (operating.half_backlash_m * 1e6, "um") if operating is not None else (1.0, "b_c")
-
-    def curve(c):
-        """One direction drawn: the RMS DTE and the jumps in ``unit``, the dynamic factor."""
-        stats = {k: np.array(v, dtype=float) for k, v in c["response"].items()}
-        return {"direction": c["direction"], "values": np.array(c["values"]), "rms": stats["x_rms"] * length,
-                "dynamic_factor": stats["force_max"] / base.load,
-                "jumps": [dict(j, before=j["before"] * length, after=j["after"] * length) for j in c["jumps"]]}
+    curves = run.drawn()
 
     def figure():
         from geardyn.plotting.sweeps import response_figure
 
         label = "pinion speed (r/min)" if vary is ResponseChoice.SPEED else "omega"
-        return response_figure([curve(c) for c in curves], label, f"RMS dynamic transmission error ({unit})", ranges,
-                               m.name)
+        return response_figure(curves, label, f"RMS dynamic transmission error ({unit})", ranges, m.name)
 
     _plot(figure, plot_target)
     rows = []
     at = " r/min" if vary is ResponseChoice.SPEED else ""
-    for c in map(curve, curves):
-        peak = int(np.nanargmax(c["rms"]))
+    for c in curves:
+        peak = c["peak"]
         rows.append((f"{c['direction']}: largest RMS DTE", f"{c['rms'][peak]:.4g} {unit} at {c['values'][peak]:.5g}{at}"))
         rows += [(f"{c['direction']}: jump at {j['value']:.5g}{at}",
                   f"RMS DTE {j['before']:.4g} -> {j['after']:.4g} {unit}") for j in c["jumps"]]
     rows += [("up and down differ", f"{a:.5g} to {b:.5g}{at}") for a, b in ranges]
     rows += _operating_row(operating)
     _emit(payload, as_json, _table(f"frequency response over {vary.value}, {m.name} model", None, rows))
-
-
-def _speeds(values: np.ndarray, operating, model) -> tuple[np.ndarray, float]:
-    """The omegas of a sweep over the pinion speeds ``values`` (r/min) and the r/min per unit
-    omega of the model's pair. Only omega changes: the load F, and so the torque, stay those
-    of the operating point (with --power, the torque at its --speed)."""
-    from geardyn.parameters.operating_point import speeds_to_omegas
-
-    if operating is None:
-        raise InvalidParameter("vary", "a sweep over speed needs an operating point (--speed, --torque, --backlash-um)")
-    return speeds_to_omegas(model.excitation.pair, values, model.excitation.coupling, "start")
-
-
-def _refine(models: dict, base, results: dict, records: dict) -> None:
-    """Each transition of ``records`` (the sweep records by model and direction) with its
-    located value where a continued branch reaches it: ``grid_value`` keeps the sweep's,
-    ``located`` the bifurcation (None: no branch reaches it)."""
-    from geardyn.analysis.refine import by_continuation, window_branches
-    from geardyn.analysis.sweep import transitions
-
-    for name, runs in results.items():
-        for run, record in zip(runs, records[name]):
-            branches = window_branches(models[name], base, run)
-            for t, entry in zip(transitions(run), record["transitions"]):
-                found = by_continuation(run, t, branches)
-                entry["grid_value"] = t["value"]
-                entry["located"] = None if found is None else found.record()
-                if found is not None:
-                    entry["value"] = found.value
 
 
 def _transition_value(t: dict) -> str:
@@ -361,7 +256,6 @@ def parameter_map(ctx: typer.Context, model: Annotated[ModelChoice, typer.Option
                   out_file: Annotated[Path | None, typer.Option("--out", help="FILE.nc or FILE.zarr for the map")] = None,
                   plot: PlotOpt = None, as_json: JsonOpt = False, overwrite: OverwriteOpt = False) -> None:
     """2-D map of period and top Lyapunov exponent over two parameters. Defaults: Table 7's base point (F 0.1, omega 1.2, xi 0.15, eps 0.2). rtol 1e-9."""
-    from geardyn.analysis.classify import chaotic
     from geardyn.analysis.sweep import axis
     from geardyn.io.runs import map_run
 
@@ -389,10 +283,10 @@ def parameter_map(ctx: typer.Context, model: Annotated[ModelChoice, typer.Option
         return map_figure(result, m.name, base)
 
     _plot(figure, plot_target)
-    exponents = result.tle[np.isfinite(result.tle)]
+    tally = result.tally()
     rows = [("grid", f"{counts[0]} x {counts[1]} ({names[0]} x {names[1]})"),
-            ("periodic points", str(int(np.sum(result.period > 0)))),
-            ("chaotic points (no period, TLE > 0)", str(int(np.sum(chaotic(result.period, result.tle))))),
-            ("largest TLE", f"{exponents.max():.4f} per unit tau" if exponents.size else "-"),
-            ("failed points (status not ok)", str(int(np.sum(result.status != 0))))]
+            ("periodic points", str(tally["periodic"])),
+            ("chaotic points (no period, TLE > 0)", str(tally["chaotic"])),
+            ("largest TLE", "-" if tally["largest_tle"] is None else f"{tally['largest_tle']:.4f} per unit tau"),
+            ("failed points (status not ok)", str(tally["failed"]))]
     _emit(payload, as_json, _table(f"map, {m.name} model", None, rows))

@@ -1,4 +1,5 @@
-"""Atomic writing: a file appears under its name only once it is complete."""
+"""Writing files: atomically (a file appears under its name only once it is complete), or
+as a new file only (never over one of the user's)."""
 
 from __future__ import annotations
 
@@ -6,6 +7,8 @@ import os
 import tempfile
 from collections.abc import Callable
 from pathlib import Path
+
+from geardyn.physics.errors import InvalidParameter
 
 
 def _umask() -> int:
@@ -38,6 +41,19 @@ def write_atomic(path: str | Path, write: Callable[[Path], None]) -> Path:
 def write_text_atomic(path: str | Path, text: str) -> Path:
     """Write ``text`` (UTF-8) atomically."""
     return write_atomic(path, lambda tmp: tmp.write_text(text, encoding="utf-8"))
+
+
+def write_new_text(path: Path, text: str, option: str = "path") -> Path:
+    """Write ``text`` (UTF-8) to ``path``, which must not exist: a file that exists, or a
+    parent that is not a folder, is ``InvalidParameter(option)``."""
+    if not path.parent.is_dir():
+        raise InvalidParameter(option, f"{path.parent} is not a folder")
+    try:
+        with path.open("x", encoding="utf-8") as f:
+            f.write(text)
+    except FileExistsError:
+        raise InvalidParameter(option, f"{path} exists: geardyn writes a new file only, never over one (choose another name)") from None
+    return path
 
 
 def write_zarr(ds, path: str | Path) -> Path:

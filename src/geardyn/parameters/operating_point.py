@@ -125,3 +125,19 @@ def at_operating_point(pair: GearPair, point: OperatingPointSI, *, restitution: 
     params, sc = nondimensionalise(pair, OperatingPoint(point.speed_rpm, point.power), point.backlash_um * 0.5e-6,
                                    point.damping_ratio, point.error_um * 1e-6, restitution=e, coupling=coupling)
     return AtOperatingPoint(point, params, sc)
+
+
+def parameters_at(pair: GearPair, numbers: dict[str, float], point: OperatingPointSI | None = None, *,
+                  restitution: float | None = None, law: HysteresisLaw | None = None,
+                  impact_stiffness: ContactStiffness | str | None = None,
+                  coupling: bool = True) -> tuple[DimensionlessParameters, AtOperatingPoint | None]:
+    """A run's dimensionless parameters and its operating point: without a physical
+    ``point``, the dimensionless ``numbers`` (load, omega, damping, error, backlash) with
+    the restitution given or calibrated (None for the point); with one, the point made
+    dimensionless on ``pair`` (:func:`at_operating_point`), which replaces the numbers."""
+    if point is None:
+        _, e, _ = restitution_for(law, restitution, impact_stiffness)
+        return DimensionlessParameters(**numbers, restitution=e), None
+    at = at_operating_point(pair, point, restitution=restitution, law=law, impact_stiffness=impact_stiffness,
+                            coupling=coupling)
+    return at.params, at

@@ -72,13 +72,30 @@ def foundation_parameters(pair: GearPair, gear: Gear) -> tuple[float, float, flo
     tooth = pair.tooth(gear)
     r_f, theta_f = tooth.root_radius, tooth.fillet_root_angle
     h_f = r_f / gear.bore_radius
-    for label, value in (("h_f", h_f), ("theta_f", theta_f)):
-        lo, hi = SAINSOT_RANGE[label]
-        if not lo <= value <= hi:
-            warnings.warn(
-                f"{gear.name}: Sainsot fillet-foundation fit used outside its range "
-                f"({label} = {value:.4g}, stated range {lo}-{hi})", GeardynWarning, stacklevel=3)
+    for label, value, lo, hi in outside_sainsot_range(h_f, theta_f):
+        warnings.warn(
+            f"{gear.name}: Sainsot fillet-foundation fit used outside its range "
+            f"({label} = {value:.4g}, stated range {lo}-{hi})", GeardynWarning, stacklevel=3)
     return h_f, theta_f, 2.0 * r_f * theta_f
+
+
+def outside_sainsot_range(h_f: float, theta_f: float) -> list[tuple[str, float, float, float]]:
+    """(name, value, low, high) of each of h_f and theta_f (rad) outside
+    :data:`SAINSOT_RANGE`, where the fit is extrapolated (empty inside it)."""
+    return [(label, value, *SAINSOT_RANGE[label]) for label, value in (("h_f", h_f), ("theta_f", theta_f))
+            if not SAINSOT_RANGE[label][0] <= value <= SAINSOT_RANGE[label][1]]
+
+
+def sainsot_fit(pair: GearPair) -> dict[str, dict]:
+    """Where each gear of ``pair`` ("pinion", "gear") lies on the Sainsot fit: its ``h_f``
+    = r_f / r_int, ``theta_f`` (rad), whether both are ``inside`` the fit's range, and the
+    ``outside`` entries of :func:`outside_sainsot_range`."""
+    fits = {}
+    for name, gear in (("pinion", pair.pinion), ("gear", pair.gear)):
+        h_f, theta_f = pair.tooth(gear).root_radius / gear.bore_radius, pair.tooth(gear).fillet_root_angle
+        outside = outside_sainsot_range(h_f, theta_f)
+        fits[name] = {"h_f": h_f, "theta_f": theta_f, "inside": not outside, "outside": outside}
+    return fits
 
 
 def load_line_height(pair: GearPair, gear: Gear, tc: ToothCompliance) -> np.ndarray:

@@ -173,6 +173,12 @@ class FrictionProfile:
         """mu at the pitch point P: exactly 0 (no sliding)."""
         return float(self.mu[self.index_of("P")])
 
+    def record(self) -> dict:
+        """The coefficient as JSON: at mesh-in, mesh-out, the pitch point, its largest value
+        and the sampled curve (``phase``, ``mu``)."""
+        return {"mu_mesh_in": self.mu_mesh_in, "mu_mesh_out": self.mu_mesh_out, "mu_pitch": self.mu_pitch,
+                "mu_max": float(np.max(self.mu)), "phase": self.phase.tolist(), "mu": self.mu.tolist()}
+
     @property
     def direction(self) -> np.ndarray:
         """Sign of the sliding u1 - u2: -1 before P (pinion flank slower), +1 after; 0

@@ -78,6 +78,15 @@ class MeshStiffness:
         """(mean, double-zone mean, single-zone mean) of the mesh stiffness (N/m)."""
         return self.means
 
+    def record(self) -> dict:
+        """The stiffness as JSON (N/m): its zone means, the Hertzian stiffness, its range and
+        the sampled curve (``phase``, ``k_N_per_m``)."""
+        mean, double, single = self.means
+        return {"coupling": self.coupling, "mean_N_per_m": mean, "double_zone_mean_N_per_m": double,
+                "single_zone_mean_N_per_m": single, "double_zone_fraction": self.double_zone_fraction,
+                "hertz_N_per_m": self.hertz, "min_N_per_m": float(self.total.min()),
+                "max_N_per_m": float(self.total.max()), "phase": self.phase.tolist(), "k_N_per_m": self.total.tolist()}
+
 
 def hertz_stiffness(pair: GearPair) -> float:
     """k_h = pi B E* / 2 (N/m) with the contact width B (Yang & Sun 1985)."""

@@ -27,6 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from geardyn.physics.errors import InvalidParameter
+from geardyn.physics.foundation import sainsot_fit
 from geardyn.physics.gear import GearPair
 from geardyn.physics.operating import check_operating
 
@@ -131,3 +132,27 @@ class MeshGeometry:
             return MeshState(Contact.DISENGAGED, 0)
         pairs = 2 if (phase % 1.0) < self.double_zone_fraction else 1
         return MeshState(contact, pairs)
+
+
+def pair_record(pair: GearPair, speed_rpm: float | None = None) -> dict:
+    """The pair's geometry as JSON (SI, unit suffixes): contact ratio, base pitch, centre
+    distance, line of action, equivalent mass, the double-tooth fraction, the radii of both
+    gears, where each lies on the Sainsot fit and, at a pinion speed ``speed_rpm`` (r/min),
+    the mesh period and the durations of the two zones (s)."""
+    geom = MeshGeometry(pair)
+    p, g = pair.tooth(pair.pinion), pair.tooth(pair.gear)
+    record = {
+        "contact_ratio": pair.contact_ratio, "base_pitch_m": pair.base_pitch,
+        "centre_distance_m": pair.centre_distance, "line_of_action_length_m": pair.line_of_action_length,
+        "line_of_action_m": geom.positions, "equivalent_mass_kg": pair.equivalent_mass,
+        "double_zone_fraction": geom.double_zone_fraction,
+        "radii_m": {name: {"pitch": t.pitch_radius, "base": t.base_radius, "tip": t.tip_radius, "root": t.root_radius}
+                    for name, t in (("pinion", p), ("gear", g))},
+        "sainsot_fit": {name: {k: fit[k] for k in ("h_f", "theta_f", "inside")}
+                        for name, fit in sainsot_fit(pair).items()},
+    }
+    if speed_rpm is not None:
+        double, single = geom.zone_durations(speed_rpm)
+        record.update(speed_rpm=speed_rpm, mesh_period_s=geom.mesh_period(speed_rpm), double_tooth_s=double,
+                      single_tooth_s=single)
+    return record

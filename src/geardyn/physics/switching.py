@@ -92,16 +92,45 @@ class SwitchingImpact:
 
 @dataclass(frozen=True)
 class MeshingCycle:
-    """The four switching impacts and the seven stages of one engagement."""
+    """The four switching impacts and the seven stages of one engagement, with the reading
+    of their peak forces."""
 
     operating_point: OperatingPoint
     impacts: dict[str, SwitchingImpact]
     stage_durations: dict[str, float]
+    reading: SwitchingReading = SwitchingReading.COUPLED
 
     @property
     def stage_percentages(self) -> dict[str, float]:
         total = sum(self.stage_durations.values())
         return {k: 100.0 * v / total for k, v in self.stage_durations.items()}
+
+    def record(self) -> dict:
+        """The cycle as JSON: the operating point, the impacts' restitution, law and reading,
+        its ``stages`` (name, duration in us, share in %) and, by impact, the peak of the
+        coupled force, the impact's own peak and the force mutation (N), the approach
+        velocity (m/s) and the impact's duration (us)."""
+        pct = self.stage_percentages
+        law = next(iter(self.impacts.values())).contact
+        return {
+            "speed_rpm": self.operating_point.speed_rpm, "power_W": self.operating_point.power_W,
+            "restitution": law.restitution, "law": law.law.value, "reading": self.reading.value,
+            "stages": [{"name": k, "duration_us": v * 1e6, "percent": pct[k]} for k, v in self.stage_durations.items()],
+            "peak_force_N": {k: i.peak_force for k, i in self.impacts.items()},
+            "impact_force_N": {k: i.impact.peak_force for k, i in self.impacts.items()},
+            "force_mutation_N": {k: i.mutation for k, i in self.impacts.items()},
+            "approach_velocity_m_per_s": {k: i.impact.velocity_in for k, i in self.impacts.items()},
+            "impact_duration_us": {k: i.impact.duration * 1e6 for k, i in self.impacts.items()},
+        }
+
+    def stage_rows(self) -> list[dict]:
+        """One row per stage for a table file: its duration and share and, on an impact's
+        stage, that impact's numbers of :meth:`record` ("" on the other stages)."""
+        record = self.record()
+        keys = [k for k, v in record.items() if isinstance(v, dict)]
+        return [{"stage": st["name"], "duration_us": st["duration_us"], "percent": st["percent"],
+                 **{key: record[key].get(st["name"].removesuffix("_impact"), "") for key in keys}}
+                for st in record["stages"]]
 
 
 def approach_velocity(mutation: float, stiffness: float, exponent: float, mass: float) -> float:
@@ -157,7 +186,7 @@ def switching_impacts(pair: GearPair, op: OperatingPoint, restitution: float,
               "double_to_single_impact": impacts["double_to_single"].impact.duration, "single_mesh": single,
               "single_to_double_impact": impacts["single_to_double"].impact.duration, "double_mesh_out": double,
               "mesh_out_impact": impacts["mesh_out"].impact.duration}
-    return MeshingCycle(op, impacts, stages)
+    return MeshingCycle(op, impacts, stages, reading)
 
 
 def switching_instants(pair: GearPair, op: OperatingPoint) -> dict[str, float]:

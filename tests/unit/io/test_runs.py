@@ -44,10 +44,9 @@ def trajectory(tmp_path_factory):
     model = geardyn.ImpactModel()
     target = Target(tmp_path_factory.mktemp("trajectory") / "t.nc", "trajectory")
     with claim(target):
-        tr, summary = trajectory_run(model, P, periods=4, transient=10, x0=(0.0, 0.0), integration=Integration(),
-                                     lyapunov=True, out=target, pair_source="paper Table 1",
-                                     operating_point=POINT)
-    return model, tr, summary, target.path
+        run = trajectory_run(model, P, periods=4, transient=10, x0=(0.0, 0.0), integration=Integration(),
+                             lyapunov=True, out=target, pair_source="paper Table 1", operating_point=POINT)
+    return model, run.trajectory, run.summary, target.path
 
 
 def test_trajectory_run_returns_the_run_and_its_summary_with_the_exponent_of_the_same_run(trajectory):
@@ -62,9 +61,9 @@ def test_trajectory_run_returns_the_run_and_its_summary_with_the_exponent_of_the
 
 def test_trajectory_run_without_lyapunov_has_no_exponent_and_writes_nothing(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
-    tr, summary = trajectory_run(geardyn.ImpactModel(), P, periods=4, transient=10, x0=(0.0, 0.0),
-                                 integration=Integration())
-    assert tr.x.size > 0 and summary.tle is None
+    run = trajectory_run(geardyn.ImpactModel(), P, periods=4, transient=10, x0=(0.0, 0.0),
+                         integration=Integration())
+    assert run.trajectory.x.size > 0 and run.summary.tle is None
     assert list(tmp_path.iterdir()) == []
 
 

@@ -1,0 +1,100 @@
+"""The impacts of a pair at the calibrated contact law: Table 2 for any pair, the impact of
+one tooth pair at approach velocities by the energy method (paper 3.2: the contact law with
+the restitution given or calibrated, :func:`~geardyn.parameters.calibration.restitution_for`)
+or by the impulse method it is compared with (elastic Hertz point contact, n = 3/2, with the
+calibrated coefficient); and Tables 3-5, the switching impacts of a meshing cycle."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+from geardyn.parameters.calibration import (
+    DEFAULT_STIFFNESS,
+    restitution_for,
+    table2_contact_stiffness,
+)
+from geardyn.physics.contact import (
+    EXPONENTS,
+    ContactLaw,
+    ContactStiffness,
+    HysteresisLaw,
+    palmgren_coefficient,
+)
+from geardyn.physics.friction import Lubrication
+from geardyn.physics.gear import GearPair
+from geardyn.physics.impact import (
+    ImpactHistory,
+    ImpactResult,
+    energy_impact,
+    energy_impact_history,
+    impulse_impact,
+)
+from geardyn.physics.operating import OperatingPoint
+from geardyn.physics.switching import MeshingCycle, SwitchingReading, switching_impacts
+
+#: The two methods of Table 2.
+METHODS = ("energy", "impulse")
+
+
+@dataclass(frozen=True)
+class ImpactTable:
+    """The impacts of one pair at each approach velocity: ``results`` (one per velocity),
+    ``histories`` (force and deformation against time by velocity label, when asked for:
+    under the impulse method those of its elastic Hertz contact), ``settings`` (the method,
+    its contact law and where K came from) and the pair's ``mass`` (kg)."""
+
+    method: str
+    results: list[ImpactResult]
+    histories: dict[str, ImpactHistory]
+    settings: dict
+    mass: float
+
+    def record(self) -> dict:
+        """The table as JSON: the settings, the equivalent mass, one row per velocity (the
+        row's numbers at the top level too when there is one velocity)."""
+        rows = [r.record() for r in self.results]
+        record = {**self.settings, "equivalent_mass_kg": self.mass, "rows": rows}
+        return record | (rows[0] if len(rows) == 1 else {})
+
+
+def impact_table(pair: GearPair, method: str, velocities: Sequence[float], *, law: HysteresisLaw | None = None,
+                 restitution: float | None = None, stiffness: ContactStiffness | None = None,
+                 exponent: str = "line", integrate: bool = False, histories: bool = False) -> ImpactTable:
+    """The impacts of ``pair`` at ``velocities`` (m/s) by ``method`` ("energy" or
+    "impulse"). The energy method's law has the exponent named ``exponent`` (a key of
+    :data:`~geardyn.physics.contact.EXPONENTS`), the coefficient K of the reading
+    ``stiffness`` (the calibration's by default) and the restitution given or calibrated
+    for ``law``; ``integrate`` integrates the law instead of its closed form. ``histories``
+    keeps the force-time history of each impact."""
+    source = stiffness or DEFAULT_STIFFNESS
+    hysteresis, e, cal = restitution_for(law, restitution, source)
+    mass = pair.equivalent_mass
+    kept: dict[str, ImpactHistory] = {}
+    if method == "impulse":
+        k = cal.impulse_stiffness
+        results = [impulse_impact(k, mass, v) for v in velocities]
+        if histories:
+            kept = {f"{v:g} m/s (elastic Hertz contact of the impulse method)":
+                    energy_impact_history(ContactLaw(k, EXPONENTS["point"], 1.0), mass, v) for v in velocities}
+        settings = {"method": "impulse", "contact_stiffness": k, "exponent": EXPONENTS["point"]}
+        return ImpactTable(method, results, kept, settings, mass)
+    n = EXPONENTS[exponent]
+    k = palmgren_coefficient(pair, n) if source is ContactStiffness.PALMGREN else table2_contact_stiffness(pair, source)
+    contact = ContactLaw(k, n, e, hysteresis)
+    if integrate or histories:
+        kept = {f"{v:g} m/s": energy_impact_history(contact, mass, v) for v in velocities}
+    results = [h.result for h in kept.values()] if integrate else [energy_impact(contact, mass, v) for v in velocities]
+    settings = {"method": "energy", "restitution": e, "law": hysteresis.value, "exponent": n, "contact_stiffness": k,
+                "contact_stiffness_source": source.value, "integrated": integrate}
+    return ImpactTable(method, results, kept, settings, mass)
+
+
+def switching_cycle(pair: GearPair, op: OperatingPoint, *, law: HysteresisLaw | None = None,
+                    restitution: float | None = None, stiffness: ContactStiffness = ContactStiffness.MESH,
+                    reading: SwitchingReading = SwitchingReading.COUPLED,
+                    lubrication: Lubrication = Lubrication()) -> MeshingCycle:
+    """The meshing cycle of ``pair`` at ``op`` (:func:`~geardyn.physics.switching.switching_impacts`)
+    with the restitution given or calibrated for ``law`` and the reading ``stiffness`` of K."""
+    hysteresis, e, _ = restitution_for(law, restitution, stiffness)
+    return switching_impacts(pair, op, e, hysteresis, stiffness=stiffness, reading=reading, lubrication=lubrication)

@@ -11,7 +11,6 @@ how to start again, never a traceback.
 
 from __future__ import annotations
 
-import hashlib
 import json
 import shutil
 from pathlib import Path
@@ -19,14 +18,9 @@ from pathlib import Path
 import numpy as np
 import zarr
 
+from geardyn.analysis.fingerprint import fingerprint, marked_fingerprint
 from geardyn.analysis.summary import RESPONSE_FIELDS, ROW_FIELDS, SweepRow
 from geardyn.physics.errors import InvalidParameter
-
-
-def fingerprint(description: dict) -> str:
-    """A stable hash of a JSON-able description of the sweep."""
-    return hashlib.sha256(json.dumps(description, sort_keys=True, default=str).encode()).hexdigest()
-
 
 #: The arrays of a row, in the order of the sweep's result rows.
 FIELDS = ROW_FIELDS
@@ -55,14 +49,7 @@ def remove_chunk_folder(result: str | Path) -> None:
 def is_chunk_store(path: str | Path) -> bool:
     """Whether ``path`` is a directory that a :class:`ChunkStore` made (its metadata names a
     fingerprint); anything else there must not be touched."""
-    meta = Path(path) / "zarr.json"
-    if Path(path).is_symlink() or not meta.is_file():
-        return False
-    try:
-        attrs = json.loads(meta.read_text(encoding="utf-8")).get("attributes", {})
-    except (OSError, ValueError, AttributeError):
-        return False
-    return isinstance(attrs, dict) and isinstance(attrs.get("fingerprint"), str)
+    return marked_fingerprint(path, "zarr.json", "attributes", "fingerprint") is not None
 
 
 class ChunkStore:

@@ -11,32 +11,30 @@ never written to or removed.
 
 from __future__ import annotations
 
-import hashlib
 import json
 import shutil
 from pathlib import Path
 
+from geardyn.analysis.fingerprint import fingerprint, marked_fingerprint
 from geardyn.io.files import write_text_atomic
 from geardyn.physics.errors import InvalidParameter
 
 #: The file that marks a record folder as geardyn's and holds its fingerprint.
 MARKER = "geardyn-records.json"
 
+#: Hex digits of a record's file-name key and of the folder's fingerprint (the leading ones
+#: of the sha256 fingerprint: a name, not a checksum).
+KEY_LENGTH = 20
+
 
 def key_of(item: dict) -> str:
     """A stable file-name key of a JSON-able description of one piece of work."""
-    return hashlib.sha256(json.dumps(item, sort_keys=True, default=str).encode()).hexdigest()[:20]
+    return fingerprint(item)[:KEY_LENGTH]
 
 
 def is_record_folder(path: str | Path) -> bool:
     """A folder that a :class:`RecordFolder` made: its marker names a fingerprint."""
-    marker = Path(path) / MARKER
-    if Path(path).is_symlink() or not marker.is_file():
-        return False
-    try:
-        return isinstance(json.loads(marker.read_text(encoding="utf-8")).get("fingerprint"), str)
-    except (OSError, ValueError, AttributeError):
-        return False
+    return marked_fingerprint(path, MARKER, "fingerprint") is not None
 
 
 class RecordFolder:
@@ -45,17 +43,18 @@ class RecordFolder:
 
     def __init__(self, path: str | Path, description: dict):
         self.path = Path(path)
-        fingerprint = key_of(description)
+        key = key_of(description)
         if self.path.exists():
-            if not is_record_folder(self.path):
+            held = marked_fingerprint(self.path, MARKER, "fingerprint")
+            if held is None:
                 raise InvalidParameter("out", f"{self.path} is in the way and is not a folder of geardyn's records; "
                                               "remove it or choose another --out")
-            if json.loads((self.path / MARKER).read_text(encoding="utf-8"))["fingerprint"] != fingerprint:
+            if held != key:
                 raise InvalidParameter("out", f"{self.path} holds the records of a different study; remove it or "
                                               "choose another --out")
         else:
             self.path.mkdir(parents=True)
-            write_text_atomic(self.path / MARKER, json.dumps({"fingerprint": fingerprint,
+            write_text_atomic(self.path / MARKER, json.dumps({"fingerprint": key,
                                                               "description": description}, default=str))
 
     def get(self, key: str) -> dict | None:

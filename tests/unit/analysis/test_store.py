@@ -1,9 +1,9 @@
 """The resumable sweep store (``analysis.store``): what it keeps, what it refuses.
 
 Known answers: a row saved is the row loaded, exactly; a task not saved reads as not
-finished with the documented fill values (period -2, status -1, NaN elsewhere); the
-fingerprint is a function of the description's content only (not of key order); a store
-of another sweep or a damaged one is refused with one error on ``out``."""
+finished with the documented fill values (period -2, status -1, NaN elsewhere); a store
+of another sweep or a damaged one is refused with one error on ``out`` (the fingerprint
+itself: test_fingerprint.py)."""
 
 from __future__ import annotations
 
@@ -17,7 +17,6 @@ from geardyn.analysis.store import (
     FIELDS,
     ChunkStore,
     chunk_folder,
-    fingerprint,
     is_chunk_folder,
     is_chunk_store,
     remove_chunk_folder,
@@ -37,13 +36,6 @@ def _row(seed: int) -> SweepRow:
 
 def _store(path, description=DESCRIPTION):
     return ChunkStore(path, description, tasks=2, points=4, samples=SAMPLES)
-
-
-def test_fingerprint_depends_on_content_not_on_key_order():
-    reordered = dict(reversed(list(DESCRIPTION.items())))
-    assert fingerprint(reordered) == fingerprint(DESCRIPTION)
-    assert fingerprint({**DESCRIPTION, "values": [1.0, 1.1, 1.2, 1.31]}) != fingerprint(DESCRIPTION)
-    assert len(fingerprint(DESCRIPTION)) == 64                     # sha256, hex
 
 
 def test_saved_rows_come_back_exactly_after_reopening(tmp_path):

@@ -4,9 +4,17 @@ touched, a damaged record is one clear error, and only record folders are remove
 
 from __future__ import annotations
 
+import json
+
 import pytest
 
-from geardyn.io.records import MARKER, RecordFolder, is_record_folder, key_of, remove_record_folder
+from geardyn.io.records import (
+    MARKER,
+    RecordFolder,
+    is_record_folder,
+    key_of,
+    remove_record_folder,
+)
 from geardyn.physics.errors import InvalidParameter
 
 
@@ -42,3 +50,11 @@ def test_a_damaged_record_or_marker_is_one_clear_error(tmp_path):
         folder.get("abc")
     (tmp_path / "s.chunks" / MARKER).write_text("garbage")
     assert not is_record_folder(tmp_path / "s.chunks")
+
+
+def test_keys_and_the_folder_fingerprint_are_the_leading_digits_of_the_sha256(tmp_path):
+    """The sha256 of the sorted JSON (test_fingerprint.py), its first 20 hex digits, so that
+    record folders written before stay resumable."""
+    assert key_of({"study": "readings", "quick": True}) == "2641321ea9bec09edd52"
+    RecordFolder(tmp_path / "s.chunks", {"study": "readings", "quick": True})
+    assert json.loads((tmp_path / "s.chunks" / MARKER).read_text())["fingerprint"] == "2641321ea9bec09edd52"

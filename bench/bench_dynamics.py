@@ -8,7 +8,7 @@ Measures, in one process and after warming numba up (compile / cache load exclud
     Case 1 (F 0.5, omega 1.2, xi 0.05, eps 0.12, D 1), 300 transient + 100 sampled periods,
     at the loosest rtol (atol = rtol / 100) whose Poincare points agree with solve_ivp to
     1e-7 (chosen and printed by the script);
-(b) the reference: geardyn.dynamics.reference.reference_poincare (solve_ivp DOP853,
+(b) the reference: tests.reference.ivp.reference_poincare (solve_ivp DOP853,
     rtol 1e-11, events at the kinks) for the same 400 periods;
 (c) the impact model (TVMS, friction, switching pulses) on Case 1, same periods and
     tolerance, with the force law and the shared damping (``readings.ARGUED``: the model
@@ -53,11 +53,14 @@ from geardyn.dynamics.models import (
     StiffnessModel,
 )
 from geardyn.dynamics.readings import ARGUED
-from geardyn.dynamics.reference import reference_poincare
 from geardyn.dynamics.simulate import Integration, simulate
 from geardyn.parameters.dimensionless import DimensionlessParameters
 from geardyn.parameters.paper import table1_pair
 from geardyn.physics.errors import GeardynWarning
+
+# the solve_ivp reference is test support (tests/reference/ivp.py), imported from the repository root
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+from tests.reference.ivp import reference_poincare
 
 CASE1 = DimensionlessParameters(load=0.5, omega=1.2, damping=0.05, error=0.12, backlash=1.0)
 TRANSIENT, SAMPLED = 300, 100

@@ -34,7 +34,7 @@ PRE23_IMPACT_FREE = ("--stiffness", "tvms", "--no-friction", "--damping-in-backl
 
 def test_simulate_steady_state_against_solve_ivp(runner):
     """The cycles to the steady state of the impact-free Case 1 from rest, against the
-    independent solve_ivp trajectory (geardyn.dynamics.reference, DOP853 at rtol 1e-11):
+    independent solve_ivp trajectory (tests.reference.ivp, DOP853 at rtol 1e-11):
     the first cycle from which every Poincare point lies within 1e-6 (1 + max |p|) of the
     final one, counted here without the library's function. Pinned to the impact-free model before issue 23
     (``PRE23_IMPACT_FREE``), the one the test was written on; on the default of issue 23 the two routes agree
@@ -43,7 +43,7 @@ def test_simulate_steady_state_against_solve_ivp(runner):
     import numpy as np
 
     from geardyn.dynamics.models import ImpactFreeModel, MeshExcitation
-    from geardyn.dynamics.reference import reference_poincare
+    from tests.reference.ivp import reference_poincare
 
     model = ImpactFreeModel(MeshExcitation(stiffness="tvms", friction=False), damping_in_backlash=True)
     data = ok_json(runner, "simulate", "--model", "impact-free", "--periods", "40", "--transient", "160",

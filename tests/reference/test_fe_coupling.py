@@ -30,18 +30,15 @@ Runtime: about 2 s of FE (two meshes of ~16 000 dofs) plus imports.
 
 from __future__ import annotations
 
-import importlib.util
 import math
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
 
+from tests.tool_scripts import load_tool
+
 pytest.importorskip("skfem")
 pytest.importorskip("triangle")
-
-TOOL = Path(__file__).resolve().parents[2] / "tools" / "fe_coupling.py"
 
 #: FE cross compliances (1e-11 m/N, B = 45 mm) at the 3 Gauss phases of the double zone,
 #: finest mesh of the study (scale 0.125, ~150 000-170 000 dofs per gear).
@@ -56,17 +53,9 @@ DROP_TOL = 0.002
 MESH_SCALE = 1.0
 
 
-def _load_tool():
-    spec = importlib.util.spec_from_file_location("fe_coupling", TOOL)
-    module = importlib.util.module_from_spec(spec)
-    sys.modules.setdefault("fe_coupling", module)
-    spec.loader.exec_module(module)
-    return module
-
-
 @pytest.fixture(scope="module")
 def fe_result():
-    return _load_tool().compare(order=3, scale=MESH_SCALE)
+    return load_tool("fe_coupling").compare(order=3, scale=MESH_SCALE)
 
 
 @pytest.mark.parametrize("name", ["pinion", "gear"])

@@ -10,9 +10,9 @@ import pytest
 
 from geardyn.analysis.lyapunov import MeshPeriodMap, benettin
 from geardyn.dynamics.models import ImpactFreeModel, MeshExcitation
-from geardyn.dynamics.reference_systems import LorenzMap
 from geardyn.dynamics.simulate import Integration
 from geardyn.parameters.dimensionless import DimensionlessParameters
+from tests.reference.systems import LorenzMap
 
 pytestmark = pytest.mark.filterwarnings("ignore::geardyn.physics.errors.GeardynWarning")
 

@@ -9,7 +9,7 @@ References:
   Case 1 F 0.5 xi 0.05 eps 0.12; Case 2 F 0.08 xi 0.5 eps 0.12; Case 3 F 0.005 xi 0.3
   eps 0.12; Case 4 F 0.005 xi 0.9 eps 0.9; omega 1.2 and D 1 in all four; e the
   calibrated restitution before issue 23 (K mesh, 0.55499), on which they were measured.
-- Independent reference: geardyn.dynamics.reference.reference_poincare, scipy solve_ivp
+- Independent reference: tests.reference.ivp.reference_poincare, scipy solve_ivp
   DOP853 at rtol 1e-11, atol 1e-13, restarted at every segment boundary and kink.
 - Classical RK4 has global error O(h^4) on a smooth right-hand side (Hairer, Norsett &
   Wanner, Solving ODEs I, 2nd ed., 1993, section II.3), so halving h divides it by 16.
@@ -41,7 +41,6 @@ from geardyn.dynamics.models import (
     pair_functions,
     contact_stiffness,
 )
-from geardyn.dynamics.reference import reference_poincare
 from geardyn.dynamics.codes import BoundaryLaw, Contact, ImpactKind, Status
 from geardyn.dynamics.integration import TOLERANCES
 from geardyn.dynamics.simulate import Integration, simulate
@@ -50,6 +49,7 @@ from geardyn.physics.errors import InvalidParameter
 
 from geardyn.dynamics.readings import ARGUED, ISSUE12
 from geardyn.parameters.paper import table1_pair
+from tests.reference.ivp import reference_poincare
 
 pytestmark = pytest.mark.filterwarnings("ignore::geardyn.physics.errors.GeardynWarning")
 

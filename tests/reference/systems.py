@@ -1,4 +1,5 @@
-"""Systems with known Lyapunov exponents, for validating the analyses (not gear models).
+"""Systems with known Lyapunov exponents, for validating the analyses (not gear models;
+test support, not part of the package).
 
 The Lorenz system x' = sigma (y - x), y' = x (rho - z) - y, z' = x y - beta z, whose top
 exponent at (10, 28, 8/3) is 0.9056 (Sprott, Chaos and Time-Series Analysis, 2003),

@@ -1,5 +1,6 @@
 """The command-line reference (docs/cli.md), generated from the commands themselves so
-that it cannot drift: ``python -m geardyn.cli_reference > docs/cli.md``."""
+that it cannot drift (tests/test_cli_reference.py compares the two); run from the
+repository root with geardyn installed: ``python tools/cli_reference.py > docs/cli.md``."""
 
 from __future__ import annotations
 
@@ -26,7 +27,7 @@ def reference() -> str:
     """The Markdown reference of every command and option."""
     group = typer.main.get_command(app)
     lines = ["# geardyn command reference", "",
-             "Generated from the commands by `python -m geardyn.cli_reference`; a test keeps it current.", "",
+             "Generated from the commands by `python tools/cli_reference.py`; a test keeps it current.", "",
              "Every command takes `--json` (a machine-readable result on stdout), exits 0 on success and 2 with "
              "a one-line message on bad input.", ""]
     for name in group.list_commands(None):

@@ -1,5 +1,6 @@
 """The Python API reference (docs/api.md), generated from the docstrings so that it cannot
-drift: ``python -m geardyn.api_reference > docs/api.md``."""
+drift (tests/test_cli_reference.py compares the two); run from the repository root with
+geardyn installed: ``python tools/api_reference.py > docs/api.md``."""
 
 from __future__ import annotations
 
@@ -30,7 +31,7 @@ def _public(module):
 def reference() -> str:
     """The Markdown reference of every public module, class and function."""
     lines = ["# geardyn API reference", "",
-             "Generated from the docstrings by `python -m geardyn.api_reference`; a test keeps it current.", ""]
+             "Generated from the docstrings by `python tools/api_reference.py`; a test keeps it current.", ""]
     for package in PACKAGES:
         pkg = importlib.import_module(package)
         names = sorted(m.name for m in pkgutil.iter_modules(pkg.__path__) if not m.name.startswith("_"))

@@ -1,5 +1,6 @@
 """A plain scipy ``solve_ivp`` integration of the impact-free model, the independent
-reference that the kernel is checked and benchmarked against (to 1e-10, docs/testing.md).
+reference that the kernel is checked by the tests and benchmarked by bench/ against (to
+1e-10, docs/testing.md); test support, not part of the package.
 
 Same equations as the kernel, but not its phase table: kbar from the per-piece series of
 :func:`~geardyn.dynamics.models.kbar_series`, the friction factor h = sum_c h_c L_c (with

@@ -51,3 +51,26 @@ def test_the_check_sees_a_private_import():
     tree = ast.parse("def f():\n    from geardyn.dynamics import _kernels\n    from geardyn.io.outputs import _check\n")
     assert _geardyn_imports(tree) == [("geardyn.dynamics", "_kernels"), ("geardyn.io.outputs", "_check")]
     assert _private("_kernels") and not _private("__version__") and not _private("kernel_run")
+
+
+#: The libraries of numbers: a command that imports one computes a result itself.
+NUMERIC = ("numpy", "scipy", "xarray", "pandas")
+
+
+def _numeric_imports(tree: ast.AST) -> list[str]:
+    """The numeric libraries of :data:`NUMERIC` that ``tree`` imports, anywhere in it."""
+    names = [alias.name for node in ast.walk(tree) if isinstance(node, ast.Import) for alias in node.names]
+    names += [node.module for node in ast.walk(tree) if isinstance(node, ast.ImportFrom) and node.module]
+    return [n for n in names if n.split(".")[0] in NUMERIC]
+
+
+@pytest.mark.parametrize("path", MODULES, ids=lambda p: p.name)
+def test_no_command_computes_with_a_numeric_library(path):
+    # a command parses its options, calls one library function and formats its record:
+    # arithmetic on results (spectra, SI values, counts over a grid) is the library's
+    assert not _numeric_imports(ast.parse(path.read_text()))
+
+
+def test_the_numeric_check_sees_an_import_inside_a_function():
+    tree = ast.parse("def f():\n    import numpy as np\n    from scipy.signal import hann\n    import typer\n")
+    assert _numeric_imports(tree) == ["numpy", "scipy.signal"]

@@ -24,6 +24,7 @@ from geardyn.cli.options import (
     X0Opt,
     typed_options,
 )
+from geardyn.analysis.sweep import MAX_WORKERS
 from geardyn.io.outputs import SUFFIXES, Target, claim
 from geardyn.parameters.config import (
     GearConfig,
@@ -31,7 +32,7 @@ from geardyn.parameters.config import (
     named_pair_text,
     pair_names,
 )
-from geardyn.parameters.operating_point import DEFAULT_DAMPING_RATIO
+from geardyn.parameters.operating_point import OperatingPointSI
 from geardyn.parameters.paper import table1_config
 from geardyn.physics.errors import GeardynWarning, InvalidParameter
 
@@ -59,12 +60,12 @@ PowerOpt = Annotated[float | None, typer.Option("--power", help="transmitted pow
 BacklashUmOpt = Annotated[float | None, typer.Option(
     "--backlash-um", help="backlash on the line of action (um) of the operating point; its half is the length unit")]
 ErrorUmOpt = Annotated[float | None, typer.Option(
-    "--error-um", help="transmission error amplitude (um) of the operating point (default 0)")]
+    "--error-um", help=f"transmission error amplitude (um) of the operating point (default {OperatingPointSI.error_um:g})")]
 DampingRatioOpt = Annotated[float | None, typer.Option(
-    "--damping-ratio", help=f"mesh damping ratio zeta of the operating point (xi = 2 zeta; default {DEFAULT_DAMPING_RATIO:g})")]
+    "--damping-ratio", help=f"mesh damping ratio zeta of the operating point (xi = 2 zeta; default {OperatingPointSI.damping_ratio:g})")]
 TransientOpt = Annotated[int, typer.Option("--transient", help="transient mesh periods (per value of a sweep)")]
 SamplesOpt = Annotated[int, typer.Option("--samples", help="sampled mesh periods per value")]
-WorkersOpt = Annotated[int | None, typer.Option("--workers", help="local worker processes (1 to 64; default 1)")]
+WorkersOpt = Annotated[int | None, typer.Option("--workers", help=f"local worker processes (1 to {MAX_WORKERS}; default 1)")]
 SchedulerOpt = Annotated[str | None, typer.Option("--scheduler", help="address of a Dask scheduler, "
                                                                          "e.g. tcp://host:8786 (instead of --workers)")]
 

@@ -59,8 +59,8 @@ StartStateChoice = coded_choices(StartState)
 
 IMPACT_ONLY_HELP = "impact model only"
 StartStateOpt = Annotated[StartStateChoice | None, typer.Option(
-    "--start-state", help="initial state: rest (x = 0, v = 0 in the backlash, the default) or contact (static "
-                          "tooth surface contact, taken at each value of a sweep); not with --x0")]
+    "--start-state", help=f"initial state: rest (x = 0, v = 0 in the backlash) or contact (static tooth surface "
+                          f"contact, taken at each value of a sweep); default: {StartState.REST.label}; not with --x0")]
 X0Opt = Annotated[tuple[float, float] | None, typer.Option(
     "--x0", help="initial displacement and velocity (instead of --start-state)")]
 RtolOpt = Annotated[float, typer.Option("--rtol", help="relative tolerance of the integrator (atol: rtol / 100)")]

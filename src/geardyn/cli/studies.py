@@ -25,10 +25,14 @@ from geardyn.cli.shared import (
     _Bar,
     _executor,
 )
+from geardyn.analysis.sweep import MAX_WORKERS
 from geardyn.io.files import write_new_text
 from geardyn.io.outputs import Target
 from geardyn.parameters.config import pair_names, template
 from geardyn.physics.errors import InvalidParameter
+
+#: The local worker processes of the readings study unless told: the two cores of a laptop.
+READINGS_WORKERS = 2
 
 
 @app.command()
@@ -37,7 +41,7 @@ def readings(quick: Annotated[bool, typer.Option("--quick", help="the quick grid
              out_file: Annotated[Path | None, typer.Option("--out", help="write every reading's scores to this netCDF "
                                                                           "(.nc) or zarr file; an interrupted run resumes")] = None,
              plot: PlotOpt = None, workers: Annotated[int | None, typer.Option(
-                 "--workers", help="local worker processes (1 to 64; default 2)")] = None,
+                 "--workers", help=f"local worker processes (1 to {MAX_WORKERS}; default {READINGS_WORKERS})")] = None,
              scheduler: SchedulerOpt = None, as_json: JsonOpt = False, overwrite: OverwriteOpt = False) -> None:
     """The readings study: every reading of the declared grid scored on the paper's results."""
     from geardyn.report.readings import (
@@ -50,7 +54,7 @@ def readings(quick: Annotated[bool, typer.Option("--quick", help="the quick grid
 
     out_target, plot_target = _target(out_file, "readings"), _target(plot, "plot", "plot")
     _claim(out_target, plot_target, overwrite=overwrite)
-    executor = _executor(2 if workers is None and scheduler is None else workers, scheduler)
+    executor = _executor(READINGS_WORKERS if workers is None and scheduler is None else workers, scheduler)
     grid = declared_grid(quick)
     tasks = planned_tasks(quick)
     if not as_json:

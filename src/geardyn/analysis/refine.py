@@ -25,7 +25,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from geardyn.analysis.continuation import NON_SMOOTH_KINDS, Bifurcation, Branch, follow
+from geardyn.analysis.bifurcations import NON_SMOOTH_KINDS, Bifurcation, BifurcationKind
+from geardyn.analysis.continuation import Branch, ContinuationSettings, follow
 from geardyn.analysis.orbits import GearMap
 from geardyn.analysis.sweep import PERIOD_KINDS, SweepResult, impact_zone, sweep
 from geardyn.dynamics.simulate import Model
@@ -35,11 +36,14 @@ from geardyn.physics.errors import InvalidParameter
 #: The longest period whose windows are continued, and the most points of each branch.
 MAX_PERIOD = 8
 WINDOW_POINTS = 400
-_CHANGES = frozenset({"fold", "period-doubling", *NON_SMOOTH_KINDS})
+_WINDOW = ContinuationSettings(max_points=WINDOW_POINTS)
+_DOUBLING = frozenset({BifurcationKind.PERIOD_DOUBLING})
+_CHANGES = frozenset({BifurcationKind.FOLD, BifurcationKind.PERIOD_DOUBLING, *NON_SMOOTH_KINDS})
 #: Which located bifurcations can stand for a sweep transition of each kind.
-STANDS_FOR = {"period-doubling": frozenset({"period-doubling"}), "inverse period-doubling": frozenset({"period-doubling"}),
+STANDS_FOR = {"period-doubling": _DOUBLING, "inverse period-doubling": _DOUBLING,
               "to non-periodic": _CHANGES, "to periodic": _CHANGES, "period change": _CHANGES,
-              "jump": frozenset({"fold", *NON_SMOOTH_KINDS}), "boundary impacts per cycle": frozenset(NON_SMOOTH_KINDS),
+              "jump": frozenset({BifurcationKind.FOLD, *NON_SMOOTH_KINDS}),
+              "boundary impacts per cycle": frozenset(NON_SMOOTH_KINDS),
               "boundary impact zone": frozenset(NON_SMOOTH_KINDS)}
 #: The kinds whose two sides differ in a discrete feature (a jump's side is the nearer position).
 DISCRETE_KINDS = PERIOD_KINDS | {"boundary impacts per cycle", "boundary impact zone"}
@@ -136,8 +140,7 @@ def _window_branches(model: Model, base: DimensionlessParameters, result: SweepR
         if end == seed:
             continue
         try:
-            branches.append(follow(fmap, result.vary, seed, end, x0, bounds=bounds, max_points=WINDOW_POINTS,
-                                   parent=parent))
+            branches.append(follow(fmap, result.vary, seed, end, x0, _WINDOW, bounds, parent))
         except InvalidParameter:
             break                                   # the sweep's point is not on a period-k orbit here
     return branches
@@ -169,7 +172,7 @@ def by_continuation(result: SweepResult, transition: dict, branches: list[Branch
     low, high = float(values[values < value].max()), float(values[values > value].min())
     kinds = STANDS_FOR[transition["kind"]]
     located = [b for branch in branches for b in branch.bifurcations] + [
-        Bifurcation(branch.rejoins, "period-doubling", branch.parent, tuple(map(float, branch.points[-1])))
+        Bifurcation(branch.rejoins, BifurcationKind.PERIOD_DOUBLING, branch.parent, tuple(map(float, branch.points[-1])))
         for branch in branches if branch.rejoins is not None]
     found = [b for b in located if b.kind in kinds and low <= b.value <= high]
     return min(found, key=lambda b: abs(b.value - value)) if found else None

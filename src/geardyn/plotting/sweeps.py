@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from geardyn.analysis.bifurcations import BifurcationKind
 from geardyn.plotting.figures import new_figure, parameters_text
 
 #: The axis label of each swept dimensionless parameter (mathtext).
@@ -80,8 +81,9 @@ def map_figure(result, model: str, base=None):
 
 
 #: Marker of each located bifurcation kind on a branch figure.
-BIFURCATION_MARKERS = {"period-doubling": ("o", "C3"), "fold": ("s", "C2"), "grazing": ("^", "C1"),
-                       "impact-count change": ("v", "C4"), "impact-sequence change": ("D", "C5")}
+BIFURCATION_MARKERS = {BifurcationKind.PERIOD_DOUBLING: ("o", "C3"), BifurcationKind.FOLD: ("s", "C2"),
+                       BifurcationKind.GRAZING: ("^", "C1"), BifurcationKind.IMPACT_COUNT_CHANGE: ("v", "C4"),
+                       BifurcationKind.IMPACT_SEQUENCE_CHANGE: ("D", "C5")}
 
 
 def branches_figure(branches: list, vary: str, model: str, sweep=None, rpm_per_omega: float | None = None):
@@ -107,7 +109,7 @@ def branches_figure(branches: list, vary: str, model: str, sweep=None, rpm_per_o
         for f in b.bifurcations:
             marker, colour = BIFURCATION_MARKERS[f.kind]
             ax.plot(f.value * scale, f.point[0], marker, ms=6, mfc="none", mec=colour, mew=1.4, zorder=3,
-                    label=None if f.kind in shown else f.kind)
+                    label=None if f.kind in shown else f.kind.value)
             shown.add(f.kind)
     ax.set_xlabel(_symbol(vary) if rpm_per_omega is None else "pinion speed (r/min)")
     ax.set_ylabel(X_SECTION)

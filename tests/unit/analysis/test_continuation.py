@@ -21,9 +21,14 @@ import math
 import numpy as np
 import pytest
 
-from geardyn.analysis.continuation import continuation
+from geardyn.analysis.continuation import ContinuationSettings, continuation
 from geardyn.analysis.orbits import periodic_orbit
-from geardyn.dynamics.models import ImpactFreeModel, ImpactModel, MeshExcitation, StiffnessModel
+from geardyn.dynamics.models import (
+    ImpactFreeModel,
+    ImpactModel,
+    MeshExcitation,
+    StiffnessModel,
+)
 from geardyn.dynamics.readings import ARGUED
 from geardyn.parameters.dimensionless import DimensionlessParameters
 from geardyn.parameters.paper import table1_pair
@@ -92,11 +97,29 @@ def test_continuation_refuses_what_it_cannot_do():
     model = ARGUED.models(table1_pair())["impact"]
     p = DimensionlessParameters(load=0.08, omega=1.2, damping=0.5, error=0.12, restitution=0.555)
     for kwargs, field in (({"vary": "speed"}, "vary"), ({"stop": 0.5}, "stop"), ({"start": float("nan")}, "start"),
-                          ({"start": True}, "start"), ({"step": -0.01}, "step"), ({"step": float("nan")}, "step")):
+                          ({"start": True}, "start")):
         args = {"vary": "damping", "start": 0.5, "stop": 0.4, **kwargs}
         with pytest.raises(InvalidParameter) as info:
-            continuation(model, p, args.pop("vary"), args.pop("start"), args.pop("stop"), **args)
+            continuation(model, p, args.pop("vary"), args.pop("start"), args.pop("stop"))
         assert info.value.field == field
+
+
+@pytest.mark.parametrize("settings, field", [
+    ({"step": -0.01}, "step"), ({"step": float("nan")}, "step"), ({"step": True}, "step"), ({"tol": 0.0}, "tol"),
+    ({"locate_tol": -1e-8}, "locate_tol"), ({"max_points": 1}, "max_points"), ({"max_points": 2.5}, "max_points"),
+    ({"corrector_iterations": 0}, "corrector_iterations"), ({"growth": float("inf")}, "growth"),
+    ({"max_step": 0}, "max_step"), ({"min_step": "1e-7"}, "min_step"),
+])
+def test_settings_refuse_what_cannot_be_a_setting(settings, field):
+    with pytest.raises(InvalidParameter) as info:
+        ContinuationSettings(**settings)
+    assert info.value.field == field
+
+
+def test_the_default_settings_are_the_documented_numbers():
+    assert ContinuationSettings() == ContinuationSettings(step=None, growth=1.5, max_step=0.05, min_step=1e-7,
+                                                          max_points=2000, tol=1e-10, corrector_iterations=10,
+                                                          locate_tol=1e-8)
 
 
 class _Focus:
@@ -117,7 +140,7 @@ class _Focus:
 def test_a_complex_pair_through_the_unit_circle_is_a_neimark_sacker_bifurcation():
     from geardyn.analysis.continuation import follow
 
-    branch = follow(_Focus(), "p", -0.2, 0.3, np.zeros(2), step=0.01)
+    branch = follow(_Focus(), "p", -0.2, 0.3, np.zeros(2), ContinuationSettings(step=0.01))
     (ns,) = branch.bifurcations
     assert ns.kind == "Neimark-Sacker" and ns.value == pytest.approx(0.1, abs=1e-8)
     np.testing.assert_allclose(branch.points, np.tile(_Focus.centre, (branch.values.size, 1)), atol=1e-10)

@@ -1,4 +1,4 @@
-"""How a change of an orbit's impact signature is named (geardyn.analysis.continuation._change_kind,
+"""How a change of an orbit's impact signature is named (geardyn.analysis.bifurcations._change_kind,
 issue 24).
 
 References (closed form, by hand):
@@ -17,7 +17,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from geardyn.analysis.continuation import GRAZING_SPEED, _change_kind
+from geardyn.analysis.bifurcations import GRAZING_SPEED, _change_kind
 from geardyn.analysis.orbits import MapPoint
 from geardyn.dynamics.codes import ImpactKind, Outcome, Status
 

@@ -26,7 +26,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from geardyn.analysis.continuation import Bifurcation, _near, _on, follow
+from geardyn.analysis.bifurcations import Bifurcation
+from geardyn.analysis.continuation import ContinuationSettings, _near, _on, follow
 from geardyn.analysis.orbits import MapPoint
 from geardyn.dynamics.codes import ImpactKind, Outcome, Status
 
@@ -34,6 +35,8 @@ pytestmark = pytest.mark.filterwarnings("ignore::geardyn.physics.errors.GeardynW
 
 CENTRE = np.array([0.3, -0.2])
 SURFACE = int(ImpactKind.SURFACE_BOUNDARY)
+#: The first step of the branches followed here.
+STEP = ContinuationSettings(step=0.01)
 
 
 class _Sequence:
@@ -48,7 +51,7 @@ class _Sequence:
 
 
 def test_a_change_of_the_impact_sequence_says_the_stability_on_both_sides():
-    branch = follow(_Sequence(), "p", -0.2, 0.3, CENTRE + 0.1, step=0.01)
+    branch = follow(_Sequence(), "p", -0.2, 0.3, CENTRE + 0.1, STEP)
     (change,) = branch.bifurcations
     assert change.kind == "impact-sequence change" and change.value == pytest.approx(0.0, abs=1e-8)
     assert change.stable_before is True and change.stable_after is False
@@ -90,7 +93,7 @@ class _Parent:
 def test_a_fold_on_the_parents_doubling_is_where_the_branch_rejoins_it():
     """From y = -0.5 at p = -0.25 up: the branch ends at its fold p = 0, y = 0, the parent's
     doubling, which it records as where it rejoins (not as a bifurcation of its own)."""
-    branch = follow(_Fold(), "p", -0.25, 0.5, np.array([-0.5, 0.0]), step=0.01, bounds=(-0.5, 0.5), parent=_Parent())
+    branch = follow(_Fold(), "p", -0.25, 0.5, np.array([-0.5, 0.0]), STEP, (-0.5, 0.5), _Parent())
     assert branch.parent == 1 and branch.rejoins == pytest.approx(0.0, abs=1e-7)
     assert branch.end.startswith("rejoined the period-1 branch"), branch.end
     assert branch.bifurcations == []
@@ -108,8 +111,7 @@ def test_a_fold_on_the_parents_doubling_is_where_the_branch_rejoins_it():
 def test_a_fold_elsewhere_than_the_parents_doubling_is_a_fold():
     """The parent with the multiplier -1/2 at the fold: no doubling there; the fold is located
     and the branch turns back onto y = +sqrt(-p)."""
-    branch = follow(_Fold(), "p", -0.25, 0.5, np.array([-0.5, 0.0]), step=0.01, bounds=(-0.5, 0.5),
-                    parent=_Parent(0.5))
+    branch = follow(_Fold(), "p", -0.25, 0.5, np.array([-0.5, 0.0]), STEP, (-0.5, 0.5), _Parent(0.5))
     assert branch.rejoins is None and [b.kind for b in branch.bifurcations] == ["fold"]
     assert branch.bifurcations[0].value == pytest.approx(0.0, abs=1e-7)
     assert branch.points[-1, 0] > 0.1 and branch.values[-1] < 0.0

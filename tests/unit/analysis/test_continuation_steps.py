@@ -1,5 +1,5 @@
 """The steps of a continuation: the corrector's convergence test, a map that refuses a
-parameter outside its range, and a counted pass (geardyn.analysis.continuation: _correct,
+parameter outside its range, and a counted pass (geardyn.analysis.continuation: _Problem.correct,
 _Problem.evaluate, follow).
 
 References (closed form, by hand):
@@ -24,7 +24,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from geardyn.analysis.continuation import PASS_BELOW, _correct, _Problem, follow
+from geardyn.analysis.continuation import (
+    PASS_BELOW,
+    ContinuationSettings,
+    _Problem,
+    follow,
+)
 from geardyn.analysis.orbits import MapPoint
 from geardyn.dynamics.codes import Status
 from geardyn.physics.errors import InvalidParameter
@@ -53,10 +58,10 @@ def test_a_guess_is_corrected_to_the_state_tolerance_whatever_the_size_of_the_pa
     """The guess 2e-8 from c at p = 1e6 (|G| = 1e-8 > 1.4e-10) is corrected onto c: the
     returned point is an orbit to tol (1 + |x|), the state alone setting the scale (as shoot's)."""
     tol = 1e-10
-    problem = _Problem(_Contraction(), tol)
+    problem = _Problem(_Contraction(), ContinuationSettings(tol=tol))
     guess = np.array([CENTRE[0] + 2e-8, CENTRE[1], 1e6])
     assert np.linalg.norm(problem.evaluate(guess)[0]) == pytest.approx(1e-8)
-    u, point, ok, jac = _correct(problem, guess, np.array([0.0, 0.0, 1.0]))
+    u, point, ok, jac = problem.correct(guess, np.array([0.0, 0.0, 1.0]))
     assert ok
     residual = float(np.linalg.norm(point.image - u[:2]))
     assert residual <= tol * (1.0 + np.linalg.norm(u[:2]))
@@ -68,10 +73,10 @@ def test_a_parameter_the_map_refuses_is_no_orbit_and_the_branch_ends_at_the_edge
     """Outside the map's range G is NaN and the map point not ok (no exception); a branch run
     into the edge p = 0 ends there, all its points the orbit c at p >= 0."""
     fmap = _Contraction(refuse_negative=True)
-    g, point = _Problem(fmap, 1e-10).evaluate(np.array([*CENTRE, -0.01]))
+    g, point = _Problem(fmap, ContinuationSettings()).evaluate(np.array([*CENTRE, -0.01]))
     assert np.all(np.isnan(g)) and not point.ok and point.status is None
     assert point.jacobian.shape == (2, 2) and np.all(np.isnan(point.jacobian))
-    branch = follow(fmap, "p", 0.2, -0.1, CENTRE + 0.1, step=0.01)
+    branch = follow(fmap, "p", 0.2, -0.1, CENTRE + 0.1, ContinuationSettings(step=0.01))
     assert "no orbit found beyond it" in branch.end.lower(), branch.end
     assert np.all(branch.values >= 0.0) and branch.values.min() < 1e-3
     np.testing.assert_allclose(branch.points, np.tile(CENTRE, (branch.values.size, 1)), atol=1e-12)
@@ -92,7 +97,7 @@ def test_one_jump_of_the_orbit_is_one_pass():
     branch passes the jump once and runs on to the end of the range on c + (1, 0)."""
     step = 1e-5
     assert step < PASS_BELOW * 1.0
-    branch = follow(_Jump(), "p", -1e-7, 1.0 - 1e-7, CENTRE, step=step)
+    branch = follow(_Jump(), "p", -1e-7, 1.0 - 1e-7, CENTRE, ContinuationSettings(step=step))
     assert branch.passes == 1
     assert branch.end.startswith("left"), branch.end
     below = branch.values < 0.0

@@ -35,7 +35,15 @@ import numpy as np
 import pytest
 
 import geardyn.analysis.continuation as continuation_module
-from geardyn.analysis.continuation import Bifurcation, Branch, _same, cascade, continuation, follow
+from geardyn.analysis.bifurcations import Bifurcation, BifurcationKind
+from geardyn.analysis.continuation import (
+    Branch,
+    ContinuationSettings,
+    _same,
+    cascade,
+    continuation,
+    follow,
+)
 from geardyn.analysis.orbits import MapPoint, periodic_orbit
 from geardyn.dynamics.codes import Status
 from geardyn.dynamics.readings import ARGUED
@@ -122,7 +130,7 @@ class _Ends:
 def test_a_branch_ends_where_no_orbit_lies_beyond():
     """No converged orbit beyond p = 0: every point of the branch (those passed to as it
     creeps up to 0 included) is the fixed point c at p < 0, and the branch says where it ended."""
-    branch = follow(_Ends(), "p", -0.2, 0.3, np.zeros(2), step=0.01)
+    branch = follow(_Ends(), "p", -0.2, 0.3, np.zeros(2), ContinuationSettings(step=0.01))
     assert branch.end.startswith("a non-smooth point"), branch.end
     assert np.all(branch.values < 0.0) and branch.values.max() > -1e-3
     np.testing.assert_allclose(branch.points, np.tile(_Ends.centre, (branch.values.size, 1)), atol=1e-12)
@@ -143,15 +151,18 @@ def test_branches_of_one_period_sharing_a_bifurcation_are_one():
 
 
 def test_a_bifurcation_record():
+    """A kind given by its word is the kind; the record holds the word itself (a plain str)."""
     b = Bifurcation(0.37687, "impact-sequence change", 1, (0.9, -0.1), stable_before=True, stable_after=False)
+    assert b.kind is BifurcationKind.IMPACT_SEQUENCE_CHANGE and f"{b.kind}" == "impact-sequence change"
     assert b.record() == {"value": 0.37687, "kind": "impact-sequence change", "period": 1, "point": [0.9, -0.1],
                           "stable_before": True, "stable_after": False}
+    assert type(b.record()["kind"]) is str
 
 
 def test_without_x0_the_branch_starts_on_the_attractor_reached_from_rest():
     model = ARGUED.models(table1_pair())["impact"]
     case2 = DimensionlessParameters(load=0.08, omega=1.2, damping=0.5, error=0.12, restitution=0.555)
-    branch = continuation(model, case2, "damping", 0.43, 0.425, max_points=2)
+    branch = continuation(model, case2, "damping", 0.43, 0.425, settings=ContinuationSettings(max_points=2))
     at = dataclasses.replace(case2, damping=0.43)
     rest = simulate(model, at, periods=1, transient=300, x0=(0.0, 0.0)).poincare[-1]
     orbit = periodic_orbit(model, at, x0=tuple(rest))

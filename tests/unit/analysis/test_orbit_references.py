@@ -36,7 +36,7 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from geardyn.analysis.continuation import continuation, follow
+from geardyn.analysis.continuation import ContinuationSettings, continuation, follow
 from geardyn.analysis.orbits import MapPoint, periodic_orbit
 from geardyn.dynamics.codes import Status
 from geardyn.dynamics.models import ImpactFreeModel, MeshExcitation, StiffnessModel
@@ -125,7 +125,7 @@ def test_the_duffing_period_doubling_lies_where_the_published_attractors_change(
     x = np.array([1.0, 0.0])
     for _ in range(150):
         x = duffing(x, 0.2).image
-    branch = follow(duffing, "gamma", 0.2, 0.28, x, step=0.004, locate_tol=1e-7)
+    branch = follow(duffing, "gamma", 0.2, 0.28, x, ContinuationSettings(step=0.004, locate_tol=1e-7))
     (pd,) = [b for b in branch.bifurcations if b.kind == "period-doubling"]
     assert 0.20 < pd.value < 0.28
     for gamma, period in ((pd.value - 2e-3, 1), (pd.value + 2e-3, 2)):

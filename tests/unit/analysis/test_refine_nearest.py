@@ -18,7 +18,8 @@ import math
 import numpy as np
 import pytest
 
-from geardyn.analysis.continuation import Bifurcation, Branch
+from geardyn.analysis.bifurcations import Bifurcation
+from geardyn.analysis.continuation import Branch
 from geardyn.analysis.refine import by_continuation
 from geardyn.analysis.sweep import SweepResult, transitions
 

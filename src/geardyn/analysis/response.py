@@ -37,7 +37,7 @@ def jumps(result, quantity: str = "x_rms") -> list[dict]:
     for i in np.flatnonzero(np.isfinite(change)):
         neighbours = np.nan_to_num(max(padded[i], padded[i + 2]))
         if span > 0.0 and change[i] > JUMP_SHARE * span and change[i] > JUMP_CONTRAST * neighbours:
-            out.append({"value": float(0.5 * (result.values[i] + result.values[i + 1])), "direction": result.direction,
+            out.append({"value": float(0.5 * (result.values[i] + result.values[i + 1])), "direction": result.direction.value,
                         "before": float(y[i]), "after": float(y[i + 1])})
     return out
 

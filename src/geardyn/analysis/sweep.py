@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import contextlib
 import dataclasses
+import enum
 import math
 import os
 import threading
@@ -60,6 +61,18 @@ MAX_POINTS = 5 * 10**7
 MAX_WORKERS = 64
 
 
+class Direction(enum.StrEnum):
+    """The order a sweep runs its values in: ``FIXED``, each from the start state; or, in a
+    continuation, each seeded with the previous value's final state, ``UP`` (rising values),
+    ``DOWN`` (falling), or ``BOTH`` (a chain up and a chain down: two results, ``UP`` and
+    ``DOWN``). The values are the words records and files hold."""
+
+    FIXED = "fixed"
+    UP = "up"
+    DOWN = "down"
+    BOTH = "both"
+
+
 @dataclass(frozen=True)
 class SweepResult:
     """Per value: Poincare points (n, samples, 2), period (-1: none found), top Lyapunov
@@ -67,7 +80,8 @@ class SweepResult:
     the share of those impacts that fall in the double-tooth zone (NaN: none), the
     fractions of the sampled time in each contact mode, in the order of ``codes.Contact``
     (disengagement, tooth surface meshing, tooth back contact) (n, 3), and the response
-    statistics (n, len(RESPONSE_FIELDS)) of :func:`~geardyn.analysis.summary.response_statistics`."""
+    statistics (n, len(RESPONSE_FIELDS)) of :func:`~geardyn.analysis.summary.response_statistics`;
+    the ``direction`` of the run (a :class:`Direction` or its value, not ``BOTH``)."""
 
     vary: str
     values: np.ndarray
@@ -79,7 +93,10 @@ class SweepResult:
     double_zone_share: np.ndarray
     state_fractions: np.ndarray
     response: np.ndarray
-    direction: str
+    direction: Direction
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "direction", Direction(self.direction))
 
     def __repr__(self) -> str:
         periodic = int(np.sum(self.period > 0))
@@ -91,7 +108,7 @@ class SweepResult:
         """The JSON-able record of one direction (null: no period, no exponent), with the
         motion of every value (:func:`~geardyn.analysis.classify.classify`) and the
         :func:`transitions`."""
-        return {"direction": self.direction, "values": self.values.tolist(), "period": _periods(self.period),
+        return {"direction": self.direction.value, "values": self.values.tolist(), "period": _periods(self.period),
                 "tle": _exponents(self.tle), "motion": [classify(int(p), float(t)) for p, t in zip(self.period, self.tle)],
                 "state_fractions": self.state_fractions.tolist(), "status": self.status.tolist(),
                 "response": {name: self.response[:, i].tolist() for i, name in enumerate(RESPONSE_FIELDS)},
@@ -248,12 +265,13 @@ def pool_of(executor):
 
 
 def sweep(model: Model, base: DimensionlessParameters, vary: str, values: Sequence[float], transient: int = 300,
-          samples: int = 100, lyapunov: bool = False, continuation: str | None = None,
+          samples: int = 100, lyapunov: bool = False, continuation: Direction | str | None = None,
           executor: Executor | int | None = None, chunk_size: int = 16,
           x0: tuple[float, float] | StartState = (0.0, 0.0),
           integration: Integration = Integration(rtol=1e-9, atol=1e-11), progress=None,
           store: str | Path | None = None, description: dict | None = None) -> list[SweepResult]:
-    """One :class:`SweepResult` per direction ("fixed", or "up" / "down"). Every value
+    """One :class:`SweepResult` per direction (``FIXED`` without a ``continuation``, else
+    ``UP`` and / or ``DOWN``; ``continuation`` a :class:`Direction` or its value). Every value
     starts from ``x0``, (x, x') or a :class:`~geardyn.dynamics.codes.StartState` taken at
     that value (a continuation: its first value). ``progress(n)`` is called as each chunk
     of n values finishes. With ``store`` (the path that the sweep's result will be written
@@ -263,22 +281,23 @@ def sweep(model: Model, base: DimensionlessParameters, vary: str, values: Sequen
     chunks once the result is written. ``description`` (JSON-able) is added to the sweep's
     fingerprint."""
     values = np.asarray(values, dtype=float)
-    _validate(model, base, {vary: values}, transient, samples, x0, chains=2 if continuation == "both" else 1)
-    if continuation not in (None, "up", "down", "both"):
+    _validate(model, base, {vary: values}, transient, samples, x0, chains=2 if continuation == Direction.BOTH else 1)
+    if continuation not in (None, Direction.UP, Direction.DOWN, Direction.BOTH):
         raise InvalidParameter("continuation", f"must be up, down or both, got {continuation!r}")
     common = (transient, samples, lyapunov, integration)
     if continuation is None:
-        directions = {"fixed": [values[i:i + chunk_size] for i in range(0, values.size, chunk_size)]}
+        directions = {Direction.FIXED: [values[i:i + chunk_size] for i in range(0, values.size, chunk_size)]}
     else:
-        order = {"up": np.sort(values), "down": np.sort(values)[::-1]}
-        directions = {d: [order[d]] for d in (("up", "down") if continuation == "both" else (continuation,))}
+        order = {Direction.UP: np.sort(values), Direction.DOWN: np.sort(values)[::-1]}
+        chains = (Direction.UP, Direction.DOWN) if continuation == Direction.BOTH else (Direction(continuation),)
+        directions = {d: [order[d]] for d in chains}
     with pool_of(executor) as pool:
         tasks = [([{vary: float(v)} for v in part], continuation is not None)
                  for parts in directions.values() for part in parts]
         chunks = None
         if store is not None:
             fingerprint = {"model": repr(model), "base": dataclasses.asdict(base), "vary": vary,
-                           "tasks": [t[0] for t in tasks], "directions": list(directions), "common": repr(common),
+                           "tasks": [t[0] for t in tasks], "directions": [d.value for d in directions], "common": repr(common),
                            "x0": x0.label if isinstance(x0, StartState) else list(x0), "extra": description or {}}
             chunks = ChunkStore(chunk_folder(store) / model.name, fingerprint, len(tasks), int(values.size * len(directions)), samples)
         rows = iter(_run(tasks, model, base, x0, common, pool, progress, chunks))

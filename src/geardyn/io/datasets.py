@@ -209,7 +209,7 @@ def sweep_dataset(results, model, base, title: str = "bifurcation sweep", **opti
                                {**one, "long_name": "fraction of the sampled time in each meshing state"}),
             **response,
         },
-        coords={"direction": [r.direction for r in results], first.vary: ("%s" % first.vary, np.sort(first.values), one),
+        coords={"direction": [r.direction.value for r in results], first.vary: ("%s" % first.vary, np.sort(first.values), one),
                 "sample": np.arange(first.poincare.shape[1]), "state": [c.label for c in Contact]},
         attrs={"title": f"geardyn {title} over {first.vary}, {model.name} model",
                "fixed_parameters": json.dumps(dataclasses.asdict(base)), **parameter_attributes(base),

@@ -38,7 +38,7 @@ def bifurcation_figure(results: dict[str, list], vary: str, rpm_per_omega: float
             top.plot(x, r.poincare[:, :, 0].ravel(), ".", ms=2.0, color=colour, alpha=0.8, mew=0)
             order = np.argsort(r.values)
             if np.any(np.isfinite(r.tle)):
-                bottom.plot(r.values[order] * scale, r.tle[order], lw=0.8, color=colour, label=r.direction)
+                bottom.plot(r.values[order] * scale, r.tle[order], lw=0.8, color=colour, label=r.direction.value)
         bottom.axhline(0.0, color="0.6", lw=0.8)
         top.set_title(f"{name} model" if name else "", fontsize=9)
         top.set_ylabel(X_SECTION)

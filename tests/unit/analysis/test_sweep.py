@@ -33,7 +33,7 @@ import pytest
 import geardyn.analysis.sweep as sweep_module
 from geardyn.analysis.summary import response_statistics
 from geardyn.analysis.store import chunk_folder, is_chunk_store
-from geardyn.analysis.sweep import STATE_SAMPLES, SweepResult, sweep, transitions
+from geardyn.analysis.sweep import STATE_SAMPLES, Direction, SweepResult, sweep, transitions
 from geardyn.dynamics.codes import Contact
 from geardyn.dynamics.models import ImpactFreeModel, MeshExcitation
 from geardyn.parameters.dimensionless import DimensionlessParameters
@@ -100,7 +100,8 @@ def test_result_does_not_depend_on_the_executor(serial):
 def test_continuation_both_orders_and_seeds(serial):
     shuffled = VALUES[[5, 0, 11, 3, 8, 1]]
     up, down = sweep(MODEL, BASE, "omega", shuffled, continuation="both", **RUN)
-    assert (up.direction, down.direction) == ("up", "down")
+    assert (up.direction, down.direction) == (Direction.UP, Direction.DOWN)
+    assert [type(r.record()["direction"]) for r in (up, down)] == [str, str]
     assert np.array_equal(up.values, np.sort(shuffled))
     assert np.array_equal(down.values, np.sort(shuffled)[::-1])
     # the first value of each chain starts from x0 like the fixed run
@@ -112,7 +113,7 @@ def test_continuation_both_orders_and_seeds(serial):
     # the second value of "up" starts from the first value's final state
     (seeded,) = sweep(MODEL, BASE, "omega", up.values[1:2], x0=tuple(up.poincare[0, -1]), **RUN)
     assert np.array_equal(up.poincare[1], seeded.poincare[0])
-    (single,) = sweep(MODEL, BASE, "omega", shuffled, continuation="down", **RUN)
+    (single,) = sweep(MODEL, BASE, "omega", shuffled, continuation=Direction.DOWN, **RUN)
     _assert_same(down, single)
 
 

@@ -5,7 +5,8 @@ that are model options (boundary law, damping rule, time base of the switching p
 start state). Their values are what files store (the ``flag_values`` of netCDF, the
 ``status`` of a sweep); ``label`` is the text beside them (and the word a user types:
 :meth:`Coded.parse`), and :func:`flags` the CF attributes of a variable holding one of
-them."""
+them. ``Pulses`` (the switching pulses of a reading: their time base, or none) is a word
+beside them, not a code."""
 
 from __future__ import annotations
 
@@ -88,6 +89,20 @@ class PulseTime(Coded):
     MODEL = 1
 
 
+class Pulses(enum.StrEnum):
+    """The switching pulses of a reading (reading 20): a :class:`PulseTime` (its label) or
+    ``OFF``, none (the model without switching)."""
+
+    REFERENCE = PulseTime.REFERENCE.label
+    MODEL = PulseTime.MODEL.label
+    OFF = "off"
+
+    @property
+    def pulse_time(self) -> PulseTime | None:
+        """The time base of the pulses, None for ``OFF``."""
+        return None if self is Pulses.OFF else PulseTime.parse(self.value)
+
+
 class StartState(Coded):
     """Where a run starts at tau = 0: ``REST`` at x = 0, x' = 0 (in the backlash), or in
     ``CONTACT``: static tooth surface contact, x = D + F / k_c (k_c the contact stiffness at
@@ -149,7 +164,7 @@ def flags(codes: type[enum.IntEnum]) -> dict:
 
 
 __all__ = ["BoundaryLaw", "Coded", "Contact", "DampingRule", "ImpactKind", "ModelKind", "Outcome", "PulseTime",
-           "StartState", "Status", "flags"]
+           "Pulses", "StartState", "Status", "flags"]
 
 
 def label_of(value):

@@ -14,10 +14,17 @@ a section computed with a reading is the section of that reading and nothing els
 from __future__ import annotations
 
 import dataclasses
+import enum
 from dataclasses import dataclass
 from functools import cache
 
-from geardyn.dynamics.codes import BoundaryLaw, DampingRule, PulseTime, StartState, label_of
+from geardyn.dynamics.codes import (
+    BoundaryLaw,
+    DampingRule,
+    Pulses,
+    StartState,
+    label_of,
+)
 from geardyn.dynamics.models import (
     ImpactFreeModel,
     ImpactModel,
@@ -34,10 +41,10 @@ from geardyn.physics.errors import InvalidParameter
 from geardyn.physics.gear import GearPair
 from geardyn.physics.switching import SwitchingReading
 
-#: The switching pulses of a reading: their time base (``codes.PulseTime`` labels) or none.
-PULSES = ("reference", "model", "off")
 #: The model whose options are the default reading's (one place for the defaults).
 _DEFAULT = ImpactModel()
+#: Its switching pulses, as a reading.
+_DEFAULT_PULSES = Pulses(_DEFAULT.pulse_time.label)
 
 
 @dataclass(frozen=True)
@@ -50,7 +57,7 @@ class Reading:
     ``boundary_law`` and ``boundary_restitution`` (None: the calibrated restitution) of the
     boundary impacts (readings 14, 15, 19); ``damping_rule`` (reading 18);
     ``damping_in_backlash``: whether xi x' acts in the backlash, both models (reading 16);
-    ``pulses``: ``reference`` or ``model`` time base of the switching pulses, or ``off``
+    ``pulses``: ``reference`` or ``model`` time base of the switching pulses, or ``off`` (``codes.Pulses``)
     (reading 20); ``friction`` factors on or off (both models: the impact-free model's
     h(tau, x)); ``stiffness``: ``square`` or ``tvms``; ``start``: rest or static contact;
     ``consecutive``: what the paper's "consecutive boundary impacts" count, ``chatter`` or
@@ -62,7 +69,7 @@ class Reading:
     boundary_restitution: float | None = _DEFAULT.boundary_restitution
     damping_rule: DampingRule = _DEFAULT.damping_rule
     damping_in_backlash: bool = _DEFAULT.damping_in_backlash
-    pulses: str = _DEFAULT.pulse_time.label
+    pulses: Pulses = _DEFAULT_PULSES
     friction: bool = _DEFAULT.excitation.friction
     stiffness: StiffnessModel = _DEFAULT.excitation.stiffness
     start: StartState = StartState.REST
@@ -71,24 +78,27 @@ class Reading:
     def __post_init__(self) -> None:
         for name, kind in (("impact_stiffness", ContactStiffness), ("peak", SwitchingReading),
                            ("stiffness", StiffnessModel)):
-            try:
-                object.__setattr__(self, name, kind(getattr(self, name)))
-            except ValueError:
-                raise InvalidParameter(name, f"must be one of {', '.join(m.value for m in kind)}, "
-                                             f"got {getattr(self, name)!r}") from None
+            self._member(name, kind)
         if self.impact_stiffness is ContactStiffness.PALMGREN:
             raise InvalidParameter("impact_stiffness", "a reading calibrates K as a mesh stiffness: mesh or pair")
         for name, codes in (("boundary_law", BoundaryLaw), ("damping_rule", DampingRule), ("start", StartState)):
             object.__setattr__(self, name, codes.parse(getattr(self, name), name))
         if self.consecutive not in CONSECUTIVE:
             raise InvalidParameter("consecutive", f"must be one of {', '.join(CONSECUTIVE)}, got {self.consecutive!r}")
-        if self.pulses not in PULSES:
-            raise InvalidParameter("pulses", f"must be one of {', '.join(PULSES)}, got {self.pulses!r}")
+        self._member("pulses", Pulses)
         for name in ("friction", "damping_in_backlash"):
             check_flag(name, getattr(self, name))
         if self.boundary_restitution is not None:
             object.__setattr__(self, "boundary_restitution",
                                CONTACT_RANGES["restitution"].check("boundary_restitution", self.boundary_restitution))
+
+    def _member(self, name: str, kind: type[enum.Enum]) -> None:
+        """The reading ``name`` as the member of ``kind`` whose value it is, else ``InvalidParameter``."""
+        try:
+            object.__setattr__(self, name, kind(getattr(self, name)))
+        except ValueError:
+            raise InvalidParameter(name, f"must be one of {', '.join(m.value for m in kind)}, "
+                                         f"got {getattr(self, name)!r}") from None
 
     def changes(self) -> dict:
         """The readings that differ from the defaults, as labels (name -> label)."""
@@ -157,7 +167,7 @@ ISSUE12 = dataclasses.replace(ARGUED, boundary_law=BoundaryLaw.REBOUND, damping_
 @cache
 def _models(reading: Reading, pair: GearPair) -> dict[str, ImpactModel | ImpactFreeModel]:
     excitation = MeshExcitation(pair=pair, stiffness=reading.stiffness, friction=reading.friction)
-    pulses = {"switching": False} if reading.pulses == "off" else {"pulse_time": PulseTime.parse(reading.pulses)}
+    pulses = {"switching": False} if reading.pulses is Pulses.OFF else {"pulse_time": reading.pulses.pulse_time}
     impact = ImpactModel(excitation, impact_stiffness=reading.impact_stiffness, boundary_law=reading.boundary_law,
                          boundary_restitution=reading.boundary_restitution, damping_rule=reading.damping_rule,
                          damping_in_backlash=reading.damping_in_backlash, **pulses)

@@ -27,7 +27,7 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from geardyn.dynamics import _kernels as K
-from geardyn.dynamics.codes import BoundaryLaw, DampingRule, ImpactKind, PulseTime, StartState
+from geardyn.dynamics.codes import BoundaryLaw, DampingRule, ImpactKind, Pulses, PulseTime, StartState
 from geardyn.dynamics.models import (
     ImpactModel,
     MeshExcitation,
@@ -297,6 +297,16 @@ def test_excitation_start_and_peak_readings():
     assert Reading().restitution(pair) == pytest.approx(0.955, abs=5e-4)              # K pair, the default
     assert Reading(impact_stiffness="mesh").restitution(pair) == pytest.approx(0.555, abs=5e-4)
     assert Reading().parameters(pair, load=0.1, omega=1.0, damping=0.1, error=0.2).backlash == 1.0
+
+
+def test_the_pulses_reading_is_its_word():
+    """``pulses`` given by its word or as a ``Pulses`` is one reading; its record and label hold the word."""
+    from geardyn.dynamics.readings import Reading
+
+    off = Reading(pulses="off")
+    assert off.pulses is Pulses.OFF and off == Reading(pulses=Pulses.OFF) and Reading().pulses is Pulses.REFERENCE
+    assert type(off.record()["pulses"]) is str and off.record()["pulses"] == "off" and off.label == "pulses off"
+    assert [p.pulse_time for p in Pulses] == [PulseTime.REFERENCE, PulseTime.MODEL, None]
 
 
 @pytest.mark.parametrize("changes, field", [({"impact_stiffness": "palmgren"}, "impact_stiffness"),

@@ -1,5 +1,6 @@
 """Each model option is declared once, on its model's field (geardyn.dynamics.models.option),
-and reaches every dynamic command and every result file from there.
+and reaches every dynamic command, every reading of the paper (geardyn.dynamics.readings.Reading)
+and every result file from there.
 
 The commands are the six that run a dynamic model (simulate, orbit, continuation,
 bifurcation, response, map); the files record the options through
@@ -69,3 +70,30 @@ def test_every_option_is_recorded_in_the_files():
             if hasattr(owner, field_name):
                 assert field_name in recorded, (model.name, field_name)
     assert model_attributes(ImpactModel())["hysteresis"] == "lankarani-nikravesh"
+
+
+def test_every_option_is_a_reading_with_the_models_default():
+    from geardyn.dynamics.models import MODEL_OPTIONS
+    from geardyn.dynamics.readings import OPTIONS, PULSE_OPTIONS, Reading
+
+    fields = {f.name: f for f in dataclasses.fields(Reading)}
+    declared = {f.name: f for cls in (MeshExcitation, ImpactModel) for f in dataclasses.fields(cls) if "help" in f.metadata}
+    assert set(MODEL_OPTIONS) == set(declared) == set(OPTIONS) | set(PULSE_OPTIONS)
+    for name in OPTIONS:
+        assert fields[name].default == declared[name].default, name
+    # the switching pulses are one reading: on with the model's time base, by default
+    assert Reading().pulses.value == ImpactModel().pulse_time.label
+    assert Reading().options()["pulse_time"] is ImpactModel().pulse_time
+
+
+def test_a_reading_gives_each_option_to_its_model():
+    from geardyn.dynamics.readings import Reading
+    from geardyn.parameters.paper import table1_pair
+    from geardyn.physics.contact import HysteresisLaw
+
+    # the two options the hand-written reading once lacked reach the models
+    models = Reading(stiffness_ratio=2.0, hysteresis="hunt-crossley", pulses="off").models(table1_pair())
+    assert models["impact"].excitation.stiffness_ratio == 2.0 == models["impact-free"].excitation.stiffness_ratio
+    assert models["impact"].hysteresis is HysteresisLaw.HUNT_CROSSLEY and models["impact"].switching is False
+    # and the default reading is the default models
+    assert Reading().models(table1_pair()) == {"impact": ImpactModel(), "impact-free": ImpactFreeModel()}

@@ -25,10 +25,14 @@ from geardyn.dynamics.codes import (
     StartState,
 )
 from geardyn.dynamics.models import (
-    ImpactFreeModel,
+    EXCITATION_OPTIONS,
+    IMPACT_OPTIONS,
+    SHARED_OPTIONS,
     ImpactModel,
     MeshExcitation,
+    option_fields,
 )
+from geardyn.dynamics.models import build_models as models_of
 from geardyn.dynamics.simulate import Model, check_state
 from geardyn.physics.errors import InvalidParameter
 from geardyn.physics.gear import GearPair
@@ -66,19 +70,21 @@ X0Opt = Annotated[tuple[float, float] | None, typer.Option(
 RtolOpt = Annotated[float, typer.Option("--rtol", help="relative tolerance of the integrator (atol: rtol / 100)")]
 
 
-def _option_fields(model) -> dict[str, dataclasses.Field]:
-    """The model options of a model class or of the excitation (fields with a help text),
-    by the name of the command's argument."""
-    return {(f.metadata["flag"] or f.name): f for f in dataclasses.fields(model) if "help" in f.metadata}
+def _by_flag(names) -> dict[str, str]:
+    """The model options ``names`` (field names) by the name of the command's argument."""
+    fields = {**option_fields(MeshExcitation), **option_fields(ImpactModel)}
+    return {(fields[name].metadata["flag"] or name): name for name in names}
 
 
 #: The options that shape the mesh excitation, those both models take and those of the
 #: impact model alone (by the name of the command's argument; ``law`` is the model's
 #: ``hysteresis``), read from the fields of the models: each is declared there once.
-EXCITATION = tuple(_option_fields(MeshExcitation))
-BOTH_MODELS = tuple(name for name in _option_fields(ImpactFreeModel) if name in _option_fields(ImpactModel))
-IMPACT_ONLY = tuple(name for name in _option_fields(ImpactModel) if name not in BOTH_MODELS)
-_FIELDS = {**_option_fields(MeshExcitation), **_option_fields(ImpactModel)}
+EXCITATION = tuple(_by_flag(EXCITATION_OPTIONS))
+BOTH_MODELS = tuple(_by_flag(SHARED_OPTIONS))
+IMPACT_ONLY = tuple(_by_flag(IMPACT_OPTIONS))
+#: The field of each command argument of a model option, in the order of the fields.
+FIELD_OF = _by_flag((*option_fields(MeshExcitation), *option_fields(ImpactModel)))
+_FIELDS = {name: {**option_fields(MeshExcitation), **option_fields(ImpactModel)}[f] for name, f in FIELD_OF.items()}
 _HINTS = {**typing.get_type_hints(MeshExcitation), **typing.get_type_hints(ImpactModel)}
 
 
@@ -188,12 +194,8 @@ def build_models(kind: str, options: ModelOptions, pair: GearPair) -> dict[str, 
             if name in given:
                 raise InvalidParameter(name.replace("_", "-"), "applies to the impact model only, not with "
                                                                "--model impact-free")
-    excitation = MeshExcitation(pair=pair, **{name: given[name] for name in EXCITATION if name in given})
-    impact = {("hysteresis" if name == "law" else name): given[name] for name in IMPACT_ONLY if name in given}
-    shared = {name: given[name] for name in BOTH_MODELS if name in given}
     names = ("impact", "impact-free") if kind == "both" else (kind,)
-    return {name: ImpactModel(excitation, **impact, **shared) if name == "impact" else ImpactFreeModel(excitation, **shared)
-            for name in names}
+    return models_of(names, pair, {FIELD_OF[name]: value for name, value in given.items()})
 
 
 def initial_state(x0: tuple[float, float] | None, start_state) -> tuple[float, float] | StartState:

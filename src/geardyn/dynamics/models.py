@@ -26,6 +26,7 @@ entering pair's parts) and a list of pulse rows.
 
 from __future__ import annotations
 
+import dataclasses
 import enum
 import itertools
 import math
@@ -100,7 +101,12 @@ class MeshExcitation:
     reference: OperatingPoint = field(default_factory=lambda: OperatingPoint(PAPER_SPEEDS_RPM[0], PAPER_POWER_W))
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "stiffness", StiffnessModel(self.stiffness))
+        try:
+            object.__setattr__(self, "stiffness", StiffnessModel(self.stiffness))
+        except ValueError:
+            raise InvalidParameter("stiffness", f"must be one of {', '.join(m.value for m in StiffnessModel)}, "
+                                                f"got {self.stiffness!r}") from None
+        check_flag("friction", self.friction)
         r = self.stiffness_ratio
         if isinstance(r, bool) or not isinstance(r, (int, float)) or not (math.isfinite(r) and r >= 1.0):
             raise InvalidParameter("stiffness_ratio", f"must be a finite number >= 1, got {r!r}")
@@ -412,3 +418,29 @@ def start_point(model: ImpactFreeModel | ImpactModel, params: DimensionlessParam
     if StartState.parse(start, "start_state") is StartState.REST:
         return 0.0, 0.0
     return params.backlash + params.load / contact_stiffness(model, 0.0), 0.0
+
+
+def option_fields(cls) -> dict[str, dataclasses.Field]:
+    """The model options of a model class or of :class:`MeshExcitation` (the fields declared
+    with :func:`option`), by field name."""
+    return {f.name: f for f in dataclasses.fields(cls) if "help" in f.metadata}
+
+
+#: The model options by field name, read from their one declaration: those of the mesh
+#: excitation, those both models take and those of the impact model alone.
+EXCITATION_OPTIONS = tuple(option_fields(MeshExcitation))
+SHARED_OPTIONS = tuple(name for name in option_fields(ImpactFreeModel) if name in option_fields(ImpactModel))
+IMPACT_OPTIONS = tuple(name for name in option_fields(ImpactModel) if name not in SHARED_OPTIONS)
+#: Every model option, in that order.
+MODEL_OPTIONS = EXCITATION_OPTIONS + SHARED_OPTIONS + IMPACT_OPTIONS
+#: The model of each name.
+MODELS = {"impact": ImpactModel, "impact-free": ImpactFreeModel}
+
+
+def build_models(names, pair: GearPair, options: dict) -> dict[str, ImpactModel | ImpactFreeModel]:
+    """The models ``names`` ("impact", "impact-free") on ``pair``, by name, with the model
+    options ``options`` (field name -> value; the others at their defaults): those of the
+    excitation shape both, those of the impact model alone only it."""
+    excitation = MeshExcitation(pair=pair, **{name: options[name] for name in EXCITATION_OPTIONS if name in options})
+    own = {"impact": SHARED_OPTIONS + IMPACT_OPTIONS, "impact-free": SHARED_OPTIONS}
+    return {name: MODELS[name](excitation, **{k: options[k] for k in own[name] if k in options}) for name in names}

@@ -14,91 +14,78 @@ a section computed with a reading is the section of that reading and nothing els
 from __future__ import annotations
 
 import dataclasses
-import enum
-from dataclasses import dataclass
+import typing
 from functools import cache
 
-from geardyn.dynamics.codes import (
-    BoundaryLaw,
-    DampingRule,
-    Pulses,
-    StartState,
-    label_of,
-)
+from geardyn.dynamics.codes import BoundaryLaw, DampingRule, Pulses, StartState, label_of
 from geardyn.dynamics.models import (
+    EXCITATION_OPTIONS,
+    MODEL_OPTIONS,
+    SHARED_OPTIONS,
     ImpactFreeModel,
     ImpactModel,
     MeshExcitation,
-    StiffnessModel,
-    check_flag,
+    build_models,
+    option_fields,
     start_point,
 )
 from geardyn.dynamics.steady_state import CONSECUTIVE
 from geardyn.parameters.calibration import Calibration, calibrate
 from geardyn.parameters.dimensionless import DimensionlessParameters
-from geardyn.physics.contact import CONTACT_RANGES, ContactStiffness
+from geardyn.parameters.paper import table1_pair
+from geardyn.physics.contact import ContactStiffness
 from geardyn.physics.errors import InvalidParameter
 from geardyn.physics.gear import GearPair
 from geardyn.physics.switching import SwitchingReading
 
-#: The model whose options are the default reading's (one place for the defaults).
-_DEFAULT = ImpactModel()
-#: Its switching pulses, as a reading.
-_DEFAULT_PULSES = Pulses(_DEFAULT.pulse_time.label)
+#: The model options that a reading holds as one, ``pulses`` (``codes.Pulses``: the time
+#: base of the switching pulses, or none).
+PULSE_OPTIONS = ("switching", "pulse_time")
+#: The model options of a reading, each as it is declared on its model (default, type):
+#: every model option but the pulses'.
+OPTIONS = tuple(name for name in MODEL_OPTIONS if name not in PULSE_OPTIONS)
+#: The readings both models share (stage 1 of the readings study, docs/model.md 9): the
+#: options of the excitation and those of both models.
+SHARED = EXCITATION_OPTIONS + SHARED_OPTIONS
 
 
-@dataclass(frozen=True)
-class Reading:
-    """One combination of readings (the defaults: the default options of ``ImpactModel``,
-    the readings the report uses).
-
-    ``impact_stiffness``: K of the impacts, ``mesh`` or ``pair`` (reading 17);
-    ``peak``: the peak of the coupled switching force, a ``SwitchingReading`` (reading 10);
-    ``boundary_law`` and ``boundary_restitution`` (None: the calibrated restitution) of the
-    boundary impacts (readings 14, 15, 19); ``damping_rule`` (reading 18);
-    ``damping_in_backlash``: whether xi x' acts in the backlash, both models (reading 16);
-    ``pulses``: ``reference`` or ``model`` time base of the switching pulses, or ``off`` (``codes.Pulses``)
-    (reading 20); ``friction`` factors on or off (both models: the impact-free model's
-    h(tau, x)); ``stiffness``: ``square`` or ``tvms``; ``start``: rest or static contact;
-    ``consecutive``: what the paper's "consecutive boundary impacts" count, ``chatter`` or
-    ``cycles`` (reading 22, sections 4.4 and 4.7 only)."""
-
-    impact_stiffness: ContactStiffness = _DEFAULT.impact_stiffness
-    peak: SwitchingReading = SwitchingReading.COUPLED
-    boundary_law: BoundaryLaw = _DEFAULT.boundary_law
-    boundary_restitution: float | None = _DEFAULT.boundary_restitution
-    damping_rule: DampingRule = _DEFAULT.damping_rule
-    damping_in_backlash: bool = _DEFAULT.damping_in_backlash
-    pulses: Pulses = _DEFAULT_PULSES
-    friction: bool = _DEFAULT.excitation.friction
-    stiffness: StiffnessModel = _DEFAULT.excitation.stiffness
-    start: StartState = StartState.REST
-    consecutive: str = CONSECUTIVE[0]
+class _Reading:
+    """One combination of readings: a field for each model option (``OPTIONS``, declared
+    once on the models, ``geardyn.dynamics.models.option``, with the model's default), the
+    switching ``pulses`` (``reference`` or ``model`` time base, or ``off``: reading 20), and
+    three readings of the paper's results that no model holds: ``peak``, the peak of the
+    coupled switching force of Table 5 (a ``SwitchingReading``, reading 10), ``start``, where
+    a run starts (rest or static contact), and ``consecutive``, what the paper's
+    "consecutive boundary impacts" count, ``chatter`` or ``cycles`` (reading 22, sections
+    4.4 and 4.7 only). Among the model options: ``impact_stiffness`` K of the impacts,
+    ``mesh`` or ``pair`` (reading 17); ``boundary_law`` and ``boundary_restitution`` (None:
+    the calibrated restitution) of the boundary impacts (readings 14, 15, 19);
+    ``damping_rule`` (reading 18); ``damping_in_backlash`` (reading 16, both models);
+    ``friction`` (both models: the impact-free model's h(tau, x)); ``stiffness``. The
+    defaults are the models' defaults, the readings the report uses."""
 
     def __post_init__(self) -> None:
-        for name, kind in (("impact_stiffness", ContactStiffness), ("peak", SwitchingReading),
-                           ("stiffness", StiffnessModel)):
-            self._member(name, kind)
-        if self.impact_stiffness is ContactStiffness.PALMGREN:
-            raise InvalidParameter("impact_stiffness", "a reading calibrates K as a mesh stiffness: mesh or pair")
-        for name, codes in (("boundary_law", BoundaryLaw), ("damping_rule", DampingRule), ("start", StartState)):
-            object.__setattr__(self, name, codes.parse(getattr(self, name), name))
+        for name, kind in (("peak", SwitchingReading), ("pulses", Pulses)):
+            try:
+                object.__setattr__(self, name, kind(getattr(self, name)))
+            except ValueError:
+                raise InvalidParameter(name, f"must be one of {', '.join(m.value for m in kind)}, "
+                                             f"got {getattr(self, name)!r}") from None
+        object.__setattr__(self, "start", StartState.parse(self.start, "start"))
         if self.consecutive not in CONSECUTIVE:
             raise InvalidParameter("consecutive", f"must be one of {', '.join(CONSECUTIVE)}, got {self.consecutive!r}")
-        self._member("pulses", Pulses)
-        for name in ("friction", "damping_in_backlash"):
-            check_flag(name, getattr(self, name))
-        if self.boundary_restitution is not None:
-            object.__setattr__(self, "boundary_restitution",
-                               CONTACT_RANGES["restitution"].check("boundary_restitution", self.boundary_restitution))
+        # the models check and normalise their own options: a reading holds them as the model does
+        (impact,) = build_models(("impact",), table1_pair(), self.options()).values()
+        for name in OPTIONS:
+            object.__setattr__(self, name, getattr(impact.excitation if name in EXCITATION_OPTIONS else impact, name))
+        if self.impact_stiffness is ContactStiffness.PALMGREN:
+            raise InvalidParameter("impact_stiffness", "a reading calibrates K as a mesh stiffness: mesh or pair")
 
-    def _member(self, name: str, kind: type[enum.Enum]) -> None:
-        """The reading ``name`` as the member of ``kind`` whose value it is, else ``InvalidParameter``."""
-        try:
-            object.__setattr__(self, name, kind(getattr(self, name)))
-        except ValueError:
-            raise InvalidParameter(name, f"must be one of {', '.join(m.value for m in kind)}, "
-                                         f"got {getattr(self, name)!r}") from None
+    def options(self) -> dict:
+        """The model options of this reading (field name -> value), the pulses as the impact
+        model's ``switching`` and ``pulse_time``."""
+        pulses = {"switching": False} if self.pulses is Pulses.OFF else {"pulse_time": self.pulses.pulse_time}
+        return {name: getattr(self, name) for name in OPTIONS} | pulses
 
     def changes(self) -> dict:
         """The readings that differ from the defaults, as labels (name -> label)."""
@@ -118,9 +105,9 @@ class Reading:
 
     def part(self, system: str) -> Reading:
         """The part of this reading that the model ``system`` ("impact" or "impact-free") sees,
-        every other reading at its default: the impact-free model sees the stiffness, friction,
-        damping in the backlash and start (``SHARED`` and the start), the impact model all but
-        the peak of Table 5 and the count of consecutive impacts."""
+        every other reading at its default: the impact-free model sees the options of the
+        excitation and of both models, and the start (``SHARED`` and the start), the impact
+        model all but the peak of Table 5 and the count of consecutive impacts."""
         kept = SHARED + ("start",) if system == "impact-free" else \
             tuple(f.name for f in dataclasses.fields(self) if f.name not in ("peak", "consecutive"))
         return Reading(**{name: getattr(self, name) for name in kept})
@@ -148,8 +135,24 @@ class Reading:
         return start_point(model, params, self.start)
 
 
-#: The readings both models share (stage 1 of the readings study, docs/model.md 9).
-SHARED = ("damping_in_backlash", "stiffness", "friction")
+
+
+def _declared(name: str) -> tuple[str, type, object]:
+    """The field of a reading for the model option ``name``: its type and default as the
+    model declares them."""
+    owner = MeshExcitation if name in EXCITATION_OPTIONS else ImpactModel
+    return name, typing.get_type_hints(owner)[name], option_fields(owner)[name].default
+
+
+_PULSES = Pulses(ImpactModel().pulse_time.label)
+#: A reading of the paper (:class:`_Reading`), a frozen dataclass: its fields are made from
+#: the model options' declarations, so that a new option is a reading with nothing to add.
+Reading = dataclasses.make_dataclass(
+    "Reading", [*map(_declared, OPTIONS), ("pulses", Pulses, _PULSES),
+                ("peak", SwitchingReading, SwitchingReading.COUPLED), ("start", StartState, StartState.REST),
+                ("consecutive", str, CONSECUTIVE[0])], bases=(_Reading,), frozen=True)
+Reading.__module__, Reading.__doc__ = __name__, _Reading.__doc__
+
 
 #: The readings docs/model.md 7.3 argues for, the defaults until the first readings study chose
 #: others (section 9): the force law and the shared damping, with K the mesh stiffness, the
@@ -166,9 +169,4 @@ ISSUE12 = dataclasses.replace(ARGUED, boundary_law=BoundaryLaw.REBOUND, damping_
 
 @cache
 def _models(reading: Reading, pair: GearPair) -> dict[str, ImpactModel | ImpactFreeModel]:
-    excitation = MeshExcitation(pair=pair, stiffness=reading.stiffness, friction=reading.friction)
-    pulses = {"switching": False} if reading.pulses is Pulses.OFF else {"pulse_time": reading.pulses.pulse_time}
-    impact = ImpactModel(excitation, impact_stiffness=reading.impact_stiffness, boundary_law=reading.boundary_law,
-                         boundary_restitution=reading.boundary_restitution, damping_rule=reading.damping_rule,
-                         damping_in_backlash=reading.damping_in_backlash, **pulses)
-    return {"impact": impact, "impact-free": ImpactFreeModel(excitation, damping_in_backlash=reading.damping_in_backlash)}
+    return build_models(("impact", "impact-free"), pair, reading.options())

@@ -43,6 +43,7 @@ _LAZY = {
     "transitions": ("geardyn.analysis.sweep", "transitions"),
     "orbit": ("geardyn.analysis.orbits", "periodic_orbit"),
     "continuation": ("geardyn.analysis.continuation", "continuation"),
+    "ContinuationSettings": ("geardyn.analysis.continuation", "ContinuationSettings"),
     "top_lyapunov": ("geardyn.analysis.lyapunov", "top_lyapunov"),
     "to_xarray": ("geardyn.io.convert", "to_xarray"),
     "plot": ("geardyn.plotting.results", "plot"),

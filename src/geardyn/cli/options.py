@@ -16,7 +16,7 @@ from typing import Annotated
 
 import typer
 
-from geardyn.analysis.sweep import SWEEPABLE
+from geardyn.analysis.sweep import SWEEPABLE, Direction
 from geardyn.dynamics.codes import (
     BoundaryLaw,
     Coded,
@@ -55,7 +55,8 @@ ModelsChoice = choices("ModelsChoice", ("impact", "impact-free", "both"))
 VaryChoice = choices("VaryChoice", SWEEPABLE)
 #: ``bifurcation`` may also sweep the pinion speed (r/min) of an operating point.
 SweepChoice = choices("SweepChoice", (*SWEEPABLE, "speed"))
-ContinuationChoice = choices("ContinuationChoice", ("up", "down", "both"))
+#: A continuation's directions (a sweep without one is ``Direction.FIXED``).
+ContinuationChoice = choices("ContinuationChoice", (d.value for d in Direction if d is not Direction.FIXED))
 BoundaryLawChoice = coded_choices(BoundaryLaw)
 DampingRuleChoice = coded_choices(DampingRule)
 PulseTimeChoice = coded_choices(PulseTime)

@@ -28,8 +28,11 @@ active switching pulses (+ on the tooth surface, - on the tooth back). The input
 packed (``models.KernelArguments``): ``model`` = (kind, F, omega, xi, eps, D, e, chi,
 boundary law), ``table`` = (breaks, first, coef, length), the pulse rows and the time
 events; ``run`` = the run's settings, ``out`` = the output arrays, ``work`` = scratch
-arrays. State: x, v = x' and the contact mode (``codes.Contact``). The kernels allocate
-nothing, so that they compile without reference counting (``_jit.kernel``).
+arrays, each indexed by the names of :mod:`geardyn.dynamics.layout`. The helpers take
+what they need of the current time-event interval and of the model as one value, its
+``layout.Segment`` (``seg``), built where the interval changes. State: x, v = x' and the
+contact mode (``codes.Contact``). The kernels allocate nothing, so that they compile
+without reference counting (``_jit.kernel``).
 """
 
 import math
@@ -52,12 +55,33 @@ from geardyn.dynamics.layout import (
     C_REJECTED,
     C_STEPS,
     C_STICKS,
+    COL_COS,
+    COL_K_C,
+    COL_K_ENTERING,
+    COL_W_C,
+    COL_W_ENTERING,
+    COL_W_F,
     E_ENTRIES,
     E_GRAZING,
     E_KINKS,
     E_LEAVES,
     E_REBOUNDS,
     E_STICKS,
+    F_ENTERING,
+    F_LEAVING,
+    G_LOG_R11,
+    G_LOG_R22,
+    G_P11,
+    G_P12,
+    G_P21,
+    G_P22,
+    L_FORCE,
+    L_KIND,
+    L_OUTCOME,
+    L_TIME,
+    L_VELOCITY,
+    LENGTH_ALL,
+    LENGTH_HOT,
     M_BACKLASH,
     M_ERROR,
     M_HYSTERESIS,
@@ -69,6 +93,21 @@ from geardyn.dynamics.layout import (
     M_XI,
     N_COUNTS,
     N_EVENTS,
+    N_GROWTH,
+    N_LOG,
+    N_STAGES,
+    N_SUMS,
+    O_COUNTS,
+    O_EVENTS,
+    O_FORCE,
+    O_GROWTH,
+    O_LOG,
+    O_MODE,
+    O_POINCARE,
+    O_POINCARE_MODE,
+    O_SUMS,
+    O_TIME,
+    O_Y,
     P_A,
     P_B,
     P_KIND,
@@ -78,10 +117,24 @@ from geardyn.dynamics.layout import (
     P_STARTS,
     P_WIDTH,
     R_ATOL,
+    R_CHATTER_VELOCITY,
     R_FIXED_STEPS,
+    R_MAX_STEPS,
+    R_PERIODS,
+    R_RESTART,
     R_RTOL,
+    R_SAMPLES,
+    R_TANGENT,
+    R_TRANSIENT,
     S_LOG_RESET,
     S_TRACE,
+    T_BREAKS,
+    T_COEF,
+    T_FIRST,
+    T_LENGTH,
+    Y_V,
+    Y_X,
+    Segment,
 )
 
 # the codes of geardyn.dynamics.codes as plain ints (compile-time constants for numba)
@@ -122,59 +175,66 @@ E1, E3, E4, E5, E6 = 1.0 / 360.0, -128.0 / 4275.0, -2197.0 / 75240.0, 0.02, 2.0 
 
 
 @kernel_inline
-def _piece(table, events, j, t_start, period):
-    """The segment context of the time-event interval j: (t_start, period, piece start,
-    first sub-segment, sub-segments, sub-segments per unit phase)."""
-    breaks, first = table[0], table[1]
+def _segment(model, table, pulses, active, events, j, t_start, period):
+    """The ``layout.Segment`` of the time-event interval j of the period that starts at
+    ``t_start``: the piece of the table that holds it, with the model's packed inputs."""
+    breaks, first = table[T_BREAKS], table[T_FIRST]
     mid = 0.5 * (events[j] + events[j + 1])
     p = 0
     while p < breaks.size - 2 and mid >= breaks[p + 1]:
         p += 1
     count = first[p + 1] - first[p]
-    return t_start, period, breaks[p], first[p], count, count / (breaks[p + 1] - breaks[p])
+    return Segment(t_start, period, breaks[p], first[p], count, count / (breaks[p + 1] - breaks[p]), model, table,
+                   pulses, active)
+
+
+@kernel_inline
+def _phase(t, seg):
+    """The mesh phase of time t in the period of ``seg``."""
+    return (t - seg.t_start) / seg.period
 
 
 @kernel_inline
 def _locate(phase, seg):
-    """(sub-segment, u in [-1, 1]) of a mesh phase in the segment context ``seg``."""
-    _, _, a, first, count, density = seg
-    s = (phase - a) * density
-    j = min(max(int(s), 0), count - 1)
+    """(sub-segment, u in [-1, 1]) of a mesh phase in the piece of ``seg``."""
+    s = (phase - seg.piece_start) * seg.density
+    j = min(max(int(s), 0), seg.count - 1)
     u = 2.0 * (s - j) - 1.0
-    return first + j, min(1.0, max(-1.0, u))
+    return seg.first + j, min(1.0, max(-1.0, u))
 
 
 @kernel_inline
 def _hot(table, sub, u):
     """(k_c, w_c, w_f, cos(2 pi phase)) on sub-segment ``sub`` at u: Clenshaw's recurrence
     of the four series at once (zero coefficients beyond a series' length change nothing)."""
-    coef, length = table[2], table[3]
+    coef, length = table[T_COEF], table[T_LENGTH]
     u2 = 2.0 * u
     b0 = b1 = b2 = b3 = 0.0
     c0 = c1 = c2 = c3 = 0.0
-    for k in range(length[sub, 0] - 1, 0, -1):
-        b0, c0 = u2 * b0 - c0 + coef[sub, k, 0], b0
-        b1, c1 = u2 * b1 - c1 + coef[sub, k, 1], b1
-        b2, c2 = u2 * b2 - c2 + coef[sub, k, 2], b2
-        b3, c3 = u2 * b3 - c3 + coef[sub, k, 3], b3
-    return (u * b0 - c0 + coef[sub, 0, 0], u * b1 - c1 + coef[sub, 0, 1], u * b2 - c2 + coef[sub, 0, 2],
-            u * b3 - c3 + coef[sub, 0, 3])
+    for k in range(length[sub, LENGTH_HOT] - 1, 0, -1):
+        b0, c0 = u2 * b0 - c0 + coef[sub, k, COL_K_C], b0
+        b1, c1 = u2 * b1 - c1 + coef[sub, k, COL_W_C], b1
+        b2, c2 = u2 * b2 - c2 + coef[sub, k, COL_W_F], b2
+        b3, c3 = u2 * b3 - c3 + coef[sub, k, COL_COS], b3
+    return (u * b0 - c0 + coef[sub, 0, COL_K_C], u * b1 - c1 + coef[sub, 0, COL_W_C],
+            u * b2 - c2 + coef[sub, 0, COL_W_F], u * b3 - c3 + coef[sub, 0, COL_COS])
 
 
 @kernel_inline
 def _series(table, sub, column, u):
     """One column of the table on sub-segment ``sub`` at u."""
-    coef, length = table[2], table[3]
+    coef, length = table[T_COEF], table[T_LENGTH]
     b, c = 0.0, 0.0
-    for k in range(length[sub, 1] - 1, 0, -1):
+    for k in range(length[sub, LENGTH_ALL] - 1, 0, -1):
         b, c = 2.0 * u * b - c + coef[sub, k, column], b
     return u * b - c + coef[sub, 0, column]
 
 
 @kernel_inline
-def _pulse(phase, pulses, active, pair):
-    """The sum of the active switching pulses at ``phase`` (relative to F), of one pair
-    (0 entering, 1 leaving) or of both (pair < 0)."""
+def _pulse(phase, seg, pair):
+    """The sum of the switching pulses active in ``seg`` at ``phase`` (relative to F), of
+    one pair (0 entering, 1 leaving) or of both (pair < 0)."""
+    pulses, active = seg.pulses, seg.active
     total = 0.0
     for j in range(pulses.shape[0]):
         if active[j] and (pair < 0 or pulses[j, P_PAIR] == pair):
@@ -195,42 +255,44 @@ def _elastic(x, mode, backlash):
 
 
 @kernel_inline
-def _accel(t, x, v, mode, seg, model, table, pulses, active):
+def _accel(t, x, v, mode, seg):
     """x'' of the model in its contact mode."""
+    model = seg.model
     load, omega, xi, error, backlash = model[M_LOAD], model[M_OMEGA], model[M_XI], model[M_ERROR], model[M_BACKLASH]
-    phase = (t - seg[0]) / seg[1]
+    phase = _phase(t, seg)
     sub, u = _locate(phase, seg)
-    k_c, w_c, w_f, cosine = _hot(table, sub, u)
+    k_c, w_c, w_f, cosine = _hot(seg.table, sub, u)
     acc = load + error * omega * omega * cosine
     if mode == DISENGAGED:
         return acc - xi * w_f * v
     fx, sign = _elastic(x, mode, backlash)
-    return acc - k_c * fx - xi * w_c * v - sign * load * _pulse(phase, pulses, active, -1)
+    return acc - k_c * fx - xi * w_c * v - sign * load * _pulse(phase, seg, -1)
 
 
 @kernel_inline
-def _pair_forces(t, x, v, mode, seg, model, table, pulses, active):
+def _pair_forces(t, x, v, mode, seg):
     """The meshing forces of the entering and the leaving pair (0, 0 in the backlash)."""
     if mode == DISENGAGED:
         return 0.0, 0.0
+    model, table = seg.model, seg.table
     load, xi = model[M_LOAD], model[M_XI]
-    phase = (t - seg[0]) / seg[1]
+    phase = _phase(t, seg)
     sub, u = _locate(phase, seg)
     k_c, w_c, _, _ = _hot(table, sub, u)
     fx, sign = _elastic(x, mode, model[M_BACKLASH])
-    f0 = (_series(table, sub, 4, u) * fx + xi * _series(table, sub, 5, u) * v
-          + sign * load * _pulse(phase, pulses, active, 0))
-    return f0, k_c * fx + xi * w_c * v + sign * load * _pulse(phase, pulses, active, -1) - f0
+    f0 = (_series(table, sub, COL_K_ENTERING, u) * fx + xi * _series(table, sub, COL_W_ENTERING, u) * v
+          + sign * load * _pulse(phase, seg, 0))
+    return f0, k_c * fx + xi * w_c * v + sign * load * _pulse(phase, seg, -1) - f0
 
 
 @kernel_inline
-def _jacobian(t, mode, seg, model, table):
+def _jacobian(t, mode, seg):
     """(kx, kv) = (dF/dx, dF/dv) of x'' = -F in ``mode`` at t: J = [[0, 1], [-kx, -kv]]."""
-    sub, u = _locate((t - seg[0]) / seg[1], seg)
-    k_c, w_c, w_f, _ = _hot(table, sub, u)
+    sub, u = _locate(_phase(t, seg), seg)
+    k_c, w_c, w_f, _ = _hot(seg.table, sub, u)
     if mode == DISENGAGED:
-        return 0.0, model[M_XI] * w_f
-    return k_c, model[M_XI] * w_c
+        return 0.0, seg.model[M_XI] * w_f
+    return k_c, seg.model[M_XI] * w_c
 
 
 # ---- one step ---------------------------------------------------------------------------
@@ -274,47 +336,47 @@ def _y_error(h, k1, k3, k4, k5, k6):
 
 
 @kernel_inline
-def _rkf45(t, x, v, a0, h, mode, seg, model, table, pulses, active):
+def _rkf45(t, x, v, a0, h, mode, seg):
     """One Runge-Kutta-Fehlberg 4(5) step: the fifth-order solution (x, v), which is the
     one propagated (local extrapolation), and its difference to the fourth-order one
     (ex, ev), the error estimate of the step."""
     k1x, k1v = v, a0
     x2, v2 = _y2(x, h, k1x), _y2(v, h, k1v)
-    k2x, k2v = v2, _accel(t + C2 * h, x2, v2, mode, seg, model, table, pulses, active)
+    k2x, k2v = v2, _accel(t + C2 * h, x2, v2, mode, seg)
     x3, v3 = _y3(x, h, k1x, k2x), _y3(v, h, k1v, k2v)
-    k3x, k3v = v3, _accel(t + C3 * h, x3, v3, mode, seg, model, table, pulses, active)
+    k3x, k3v = v3, _accel(t + C3 * h, x3, v3, mode, seg)
     x4, v4 = _y4(x, h, k1x, k2x, k3x), _y4(v, h, k1v, k2v, k3v)
-    k4x, k4v = v4, _accel(t + C4 * h, x4, v4, mode, seg, model, table, pulses, active)
+    k4x, k4v = v4, _accel(t + C4 * h, x4, v4, mode, seg)
     x5, v5 = _y5(x, h, k1x, k2x, k3x, k4x), _y5(v, h, k1v, k2v, k3v, k4v)
-    k5x, k5v = v5, _accel(t + C5 * h, x5, v5, mode, seg, model, table, pulses, active)
+    k5x, k5v = v5, _accel(t + C5 * h, x5, v5, mode, seg)
     x6, v6 = _y6(x, h, k1x, k2x, k3x, k4x, k5x), _y6(v, h, k1v, k2v, k3v, k4v, k5v)
-    k6x, k6v = v6, _accel(t + C6 * h, x6, v6, mode, seg, model, table, pulses, active)
+    k6x, k6v = v6, _accel(t + C6 * h, x6, v6, mode, seg)
     return (_y_new(x, h, k1x, k3x, k4x, k5x, k6x), _y_new(v, h, k1v, k3v, k4v, k5v, k6v),
             _y_error(h, k1x, k3x, k4x, k5x, k6x), _y_error(h, k1v, k3v, k4v, k5v, k6v))
 
 
 @kernel
-def _rk4(t, x, v, a0, h, mode, seg, model, table, pulses, active):
+def _rk4(t, x, v, a0, h, mode, seg):
     """One classical RK4 step of size h from (x, v) with x'' = a0 at t; returns (x, v)."""
     k1x, k1v = v, a0
     x2, v2 = x + 0.5 * h * k1x, v + 0.5 * h * k1v
-    k2x, k2v = v2, _accel(t + 0.5 * h, x2, v2, mode, seg, model, table, pulses, active)
+    k2x, k2v = v2, _accel(t + 0.5 * h, x2, v2, mode, seg)
     x3, v3 = x + 0.5 * h * k2x, v + 0.5 * h * k2v
-    k3x, k3v = v3, _accel(t + 0.5 * h, x3, v3, mode, seg, model, table, pulses, active)
+    k3x, k3v = v3, _accel(t + 0.5 * h, x3, v3, mode, seg)
     x4, v4 = x + h * k3x, v + h * k3v
-    k4x, k4v = v4, _accel(t + h, x4, v4, mode, seg, model, table, pulses, active)
+    k4x, k4v = v4, _accel(t + h, x4, v4, mode, seg)
     return x + h * (k1x + 2.0 * k2x + 2.0 * k3x + k4x) / 6.0, v + h * (k1v + 2.0 * k2v + 2.0 * k3v + k4v) / 6.0
 
 
 @kernel_inline
-def _step(t, x, v, a0, h, mode, seg, model, table, pulses, active, run, counts):
+def _step(t, x, v, a0, h, mode, seg, run, counts):
     """One step of the run's method: (x, v, error norm), the norm 0 for fixed RK4 steps."""
     rtol, atol, fixed_steps = run[R_RTOL], run[R_ATOL], run[R_FIXED_STEPS]
     if fixed_steps > 0:
-        x1, v1 = _rk4(t, x, v, a0, h, mode, seg, model, table, pulses, active)
+        x1, v1 = _rk4(t, x, v, a0, h, mode, seg)
         counts[C_EVALS] += 3
         return x1, v1, 0.0
-    x1, v1, ex, ev = _rkf45(t, x, v, a0, h, mode, seg, model, table, pulses, active)
+    x1, v1, ex, ev = _rkf45(t, x, v, a0, h, mode, seg)
     counts[C_EVALS] += 5
     return x1, v1, max(abs(ex) / (atol + rtol * max(abs(x1), abs(x))), abs(ev) / (atol + rtol * max(abs(v1), abs(v))))
 
@@ -382,7 +444,7 @@ def _first_exit(x0, v0, x1, v1, h, mode, backlash, probes):
 
 
 @kernel
-def _polish_crossing(t, x, v, boundary, mode, seg, model, table, pulses, active, counts):
+def _polish_crossing(t, x, v, boundary, mode, seg, counts):
     """Newton's method on g(t) = x(t) - boundary from the state (x, v) at t near the
     crossing, each iterate integrated by one RK4 step of size -g / v: at most
     ``NEWTON_STEPS`` steps, until |g| is round-off (``NEWTON_TOLERANCE`` relative to D).
@@ -392,8 +454,8 @@ def _polish_crossing(t, x, v, boundary, mode, seg, model, table, pulses, active,
         if v == 0.0 or abs(g) <= NEWTON_TOLERANCE * max(1.0, abs(boundary)):
             break
         step = -g / v
-        a = _accel(t, x, v, mode, seg, model, table, pulses, active)
-        x, v = _rk4(t, x, v, a, step, mode, seg, model, table, pulses, active)
+        a = _accel(t, x, v, mode, seg)
+        x, v = _rk4(t, x, v, a, step, mode, seg)
         counts[C_EVALS] += 4
         t += step
     return t, v
@@ -409,11 +471,11 @@ def _near_boundary(x, v, x1, v1, h, mode, backlash):
 
 
 @kernel
-def _crossing(t, x, v, a0, x1, v1, h, tb, mode, seg, model, table, pulses, active, counts):
+def _crossing(t, x, v, a0, x1, v1, h, tb, mode, seg, counts):
     """The first state event of the step [t, t + h] from (x, v) to (x1, v1) that came near a
     boundary, if any: (theta > 0, its time, the boundary, x' there), else theta = -1 and the
     step's end."""
-    backlash = model[M_BACKLASH]
+    backlash = seg.model[M_BACKLASH]
     theta = _first_exit(x, v, x1, v1, h, mode, backlash, PROBES)
     if theta <= 0.0:
         return -1.0, t + h, 0.0, v1
@@ -421,9 +483,9 @@ def _crossing(t, x, v, a0, x1, v1, h, tb, mode, seg, model, table, pulses, activ
     boundary = -backlash if mode == BACK or (mode == DISENGAGED and side < 0) else backlash
     # re-integrate to the event, then polish the crossing with Newton steps
     dt = theta * h
-    xe, ve = _rk4(t, x, v, a0, dt, mode, seg, model, table, pulses, active)
+    xe, ve = _rk4(t, x, v, a0, dt, mode, seg)
     counts[C_EVALS] += 3
-    t_new, ve = _polish_crossing(t + dt, xe, ve, boundary, mode, seg, model, table, pulses, active, counts)
+    t_new, ve = _polish_crossing(t + dt, xe, ve, boundary, mode, seg, counts)
     return theta, min(max(t_new, t), tb), boundary, ve
 
 
@@ -458,11 +520,11 @@ def _boundary_impact(v, boundary, k_c, pressing, model, chatter_velocity):
 def _log_row(log, n_log, t, kind, v, force, outcome):
     """Row n_log of the impact log, while it has room; returns the next row's number."""
     if n_log < log.shape[0]:
-        log[n_log, 0] = t
-        log[n_log, 1] = kind
-        log[n_log, 2] = v
-        log[n_log, 3] = force
-        log[n_log, 4] = outcome
+        log[n_log, L_TIME] = t
+        log[n_log, L_KIND] = kind
+        log[n_log, L_VELOCITY] = v
+        log[n_log, L_FORCE] = force
+        log[n_log, L_OUTCOME] = outcome
     return n_log + 1
 
 
@@ -473,7 +535,7 @@ def _pushes_in(acc, boundary):
 
 
 @kernel
-def _state_event(t, v, mode, boundary, seg, model, table, pulses, active, chatter_velocity, log, counts, run_length):
+def _state_event(t, v, mode, boundary, seg, chatter_velocity, log, counts, run_length):
     """The state-event map at x = boundary: a kink of f(x) (impact-free model) or leaving
     contact change the mode only; a boundary impact applies the boundary law (logged).
     Leaving contact so slowly that the rebound floor of ``_boundary_impact`` applies while
@@ -482,19 +544,19 @@ def _state_event(t, v, mode, boundary, seg, model, table, pulses, active, chatte
     the teeth are held at x = boundary with x' = 0 (``integrate``'s ``held``), counted as a
     stick. Returns (v, mode, event index, velocity factor r, length of the run of
     consecutive boundary impacts, held)."""
+    model = seg.model
     if model[M_KIND] == IMPACT_FREE:
         return v, (SURFACE if boundary > 0 else BACK) if mode == DISENGAGED else DISENGAGED, E_KINKS, 1.0, \
             run_length, False
     if mode != DISENGAGED:
-        a_free = _accel(t, boundary, 0.0, DISENGAGED, seg, model, table, pulses, active)
+        a_free = _accel(t, boundary, 0.0, DISENGAGED, seg)
         floor = math.sqrt(2.0 * abs(a_free) * ROUNDING_ULPS * EPSILON * max(1.0, abs(boundary)))
         if abs(v) <= max(chatter_velocity, floor) and _pushes_in(a_free, boundary):
             counts[C_STICKS] += 1
             return 0.0, mode, E_STICKS, 0.0, run_length, True
         return v, DISENGAGED, E_LEAVES, 1.0, run_length, False
-    phase = (t - seg[0]) / seg[1]
-    sub, u = _locate(phase, seg)
-    k_c, _, _, cosine = _hot(table, sub, u)
+    sub, u = _locate(_phase(t, seg), seg)
+    k_c, _, _, cosine = _hot(seg.table, sub, u)
     pressing = model[M_LOAD] + model[M_ERROR] * model[M_OMEGA] * model[M_OMEGA] * cosine
     v_new, mode_new, outcome, kind, f_max = _boundary_impact(v, boundary, k_c, pressing, model, chatter_velocity)
     run_length += 1
@@ -510,35 +572,35 @@ def _state_event(t, v, mode, boundary, seg, model, table, pulses, active, chatte
 
 
 @kernel_inline
-def _released(t, x, mode, seg, model, table, pulses, active):
+def _released(t, x, mode, seg):
     """How a slide at x = +-D ends at time t: 1 when the contact pushes back in (the teeth
     stay in contact), 2 when the free motion pulls out (they leave into the backlash), else 0."""
-    if _pushes_in(_accel(t, x, 0.0, mode, seg, model, table, pulses, active), x):
+    if _pushes_in(_accel(t, x, 0.0, mode, seg), x):
         return 1
-    if not _pushes_in(_accel(t, x, 0.0, DISENGAGED, seg, model, table, pulses, active), x):
+    if not _pushes_in(_accel(t, x, 0.0, DISENGAGED, seg), x):
         return 2
     return 0
 
 
 @kernel
-def _slide(t, t_end, x, mode, seg, model, table, pulses, active, counts):
+def _slide(t, t_end, x, mode, seg, counts):
     """Hold the teeth at x = +-D over [t, t_end]; the end of the slide, if it comes before
     t_end, located by bisection to round-off. Returns (time reached, how the slide ended:
     0 not yet, 1 into contact, 2 into the backlash)."""
     counts[C_EVALS] += 2
-    if _released(t_end, x, mode, seg, model, table, pulses, active) == 0:
+    if _released(t_end, x, mode, seg) == 0:
         return t_end, 0
     lo, hi = t, t_end
     for _ in range(BISECTIONS):
         mid = 0.5 * (lo + hi)
         counts[C_EVALS] += 2
-        if _released(mid, x, mode, seg, model, table, pulses, active) != 0:
+        if _released(mid, x, mode, seg) != 0:
             hi = mid
         else:
             lo = mid
         if hi - lo <= THETA_RESOLUTION * max(1.0, abs(hi)):
             break
-    return hi, _released(hi, x, mode, seg, model, table, pulses, active)
+    return hi, _released(hi, x, mode, seg)
 
 
 # ---- the tangent ------------------------------------------------------------------------
@@ -586,14 +648,14 @@ def _tangent_rk4(h, kx0, kv0, kx1, kv1, kx2, kv2, px, pv):
 
 
 @kernel
-def _tangent_step(t, dt, rk4, mode, seg, model, table, kx, kv, p11, p21, p12, p22):
+def _tangent_step(t, dt, rk4, mode, seg, kx, kv, p11, p21, p12, p22):
     """The tangent matrix carried over [t, t + dt] in ``mode`` by the step's method (RK4
     for a fixed step or a step cut at a state event, else RKF45); returns the new matrix
     and the integral of -trace J over the step."""
     if rk4:
-        kx0, kv0 = _jacobian(t, mode, seg, model, table)
-        kx1, kv1 = _jacobian(t + 0.5 * dt, mode, seg, model, table)
-        kx2, kv2 = _jacobian(t + dt, mode, seg, model, table)
+        kx0, kv0 = _jacobian(t, mode, seg)
+        kx1, kv1 = _jacobian(t + 0.5 * dt, mode, seg)
+        kx2, kv2 = _jacobian(t + dt, mode, seg)
         p11, p21 = _tangent_rk4(dt, kx0, kv0, kx1, kv1, kx2, kv2, p11, p21)
         p12, p22 = _tangent_rk4(dt, kx0, kv0, kx1, kv1, kx2, kv2, p12, p22)
         return p11, p21, p12, p22, dt * (kv0 + 4.0 * kv1 + kv2) / 6.0
@@ -601,7 +663,7 @@ def _tangent_step(t, dt, rk4, mode, seg, model, table, kx, kv, p11, p21, p12, p2
     weight = (B1, 0.0, B3, B4, B5, B6)        # the fifth-order weights: the quadrature of trace J
     quad = 0.0
     for i in range(6):
-        kx[i], kv[i] = _jacobian(t + stage[i] * dt, mode, seg, model, table)
+        kx[i], kv[i] = _jacobian(t + stage[i] * dt, mode, seg)
         quad += weight[i] * kv[i]
     p11, p21 = _tangent_rkf45(dt, kx, kv, p11, p21)
     p12, p22 = _tangent_rkf45(dt, kx, kv, p12, p22)
@@ -634,13 +696,12 @@ def qr(p11, p21, p12, p22, r11, singular):
 
 
 @kernel_inline
-def _write_samples(t, t_new, x, v, x1, v1, mode, seg, model, table, pulses, active, samples_per_period,
-                   next_sample, n_samples, out):
+def _write_samples(t, t_new, x, v, x1, v1, mode, seg, samples_per_period, next_sample, n_samples, out):
     """The samples of the period that fall in the step [t, t_new] from (x, v) to (x1, v1),
     on its cubic Hermite interpolant, with the pair forces there; returns the counts
     (samples written, next sample of the period)."""
-    out_t, out_y, out_mode, out_force = out[0], out[1], out[2], out[3]
-    t_start, period = seg[0], seg[1]
+    out_t, out_y, out_mode, out_force = out[O_TIME], out[O_Y], out[O_MODE], out[O_FORCE]
+    t_start, period = seg.t_start, seg.period
     while next_sample < samples_per_period:
         ts = t_start + next_sample * period / samples_per_period
         if ts > t_new:
@@ -649,22 +710,23 @@ def _write_samples(t, t_new, x, v, x1, v1, mode, seg, model, table, pulses, acti
             xs, vs = x1, v1
             if t_new > t:
                 xs, vs = _hermite(x, v, x1, v1, t_new - t, (ts - t) / (t_new - t))
-            f0, f1 = _pair_forces(ts, xs, vs, mode, seg, model, table, pulses, active)
+            f0, f1 = _pair_forces(ts, xs, vs, mode, seg)
             out_t[n_samples] = ts
-            out_y[n_samples, 0] = xs
-            out_y[n_samples, 1] = vs
+            out_y[n_samples, Y_X] = xs
+            out_y[n_samples, Y_V] = vs
             out_mode[n_samples] = mode
-            out_force[n_samples, 0] = f0
-            out_force[n_samples, 1] = f1
+            out_force[n_samples, F_ENTERING] = f0
+            out_force[n_samples, F_LEAVING] = f1
             n_samples += 1
         next_sample += 1
     return n_samples, next_sample
 
 
 @kernel_inline
-def _enter_interval(events, j, pulses, active, ta, v, mode, load, log, counts):
-    """Mark the pulses whose window holds the time-event interval j, and log those that
-    start at its beginning (time ``ta``) with the state's velocity and mode."""
+def _enter_interval(seg, events, j, ta, v, mode, log, counts):
+    """Mark the pulses of ``seg`` whose window holds its time-event interval j, and log
+    those that start at its beginning (time ``ta``) with the state's velocity and mode."""
+    pulses, active, load = seg.pulses, seg.active, seg.model[M_LOAD]
     mid = 0.5 * (events[j] + events[j + 1])
     for p in range(pulses.shape[0]):
         active[p] = pulses[p, P_A] <= mid <= pulses[p, P_B]
@@ -695,8 +757,11 @@ def integrate(model, table, pulses, events, state, run, out, work):
     J and the sum of ln |r|). ``work`` = (active
     (pulses,) bool, kx (6,), kv (6,)). Returns (status, samples, sampled periods completed).
     """
-    periods, transient, samples_per_period, _, _, max_steps, chatter_velocity, fixed_steps, restart, tangent = run
-    _, _, _, _, poincare, poincare_mode, log, counts, event_counts, growth, sums = out
+    periods, transient, samples_per_period = run[R_PERIODS], run[R_TRANSIENT], run[R_SAMPLES]
+    max_steps, chatter_velocity, fixed_steps = run[R_MAX_STEPS], run[R_CHATTER_VELOCITY], run[R_FIXED_STEPS]
+    restart, tangent = run[R_RESTART], run[R_TANGENT]
+    poincare, poincare_mode, log, counts = out[O_POINCARE], out[O_POINCARE_MODE], out[O_LOG], out[O_COUNTS]
+    event_counts, growth, sums = out[O_EVENTS], out[O_GROWTH], out[O_SUMS]
     active, kx, kv = work
     period = 2.0 * math.pi / model[M_OMEGA]
     first_step = period / (fixed_steps if fixed_steps > 0 else FIRST_STEPS)
@@ -710,8 +775,8 @@ def integrate(model, table, pulses, events, state, run, out, work):
     n_samples = 0
     run_length = 0
     stalls = 0
-    poincare[0, 0] = x
-    poincare[0, 1] = v
+    poincare[0, Y_X] = x
+    poincare[0, Y_V] = v
     poincare_mode[0] = mode
     status = OK
     for k in range(periods):
@@ -726,10 +791,10 @@ def integrate(model, table, pulses, events, state, run, out, work):
             tb = t_start + events[j + 1] * period
             if tb - ta <= 1e-15 * period:
                 continue
-            seg = _piece(table, events, j, t_start, period)
-            _enter_interval(events, j, pulses, active, ta, v, mode, model[M_LOAD], log, counts)
+            seg = _segment(model, table, pulses, active, events, j, t_start, period)
+            _enter_interval(seg, events, j, ta, v, mode, log, counts)
             t = ta
-            a0 = _accel(t, x, v, mode, seg, model, table, pulses, active)
+            a0 = _accel(t, x, v, mode, seg)
             counts[C_EVALS] += 1
             while t < tb:
                 if counts[C_STEPS] + counts[C_REJECTED] >= max_steps:
@@ -740,11 +805,10 @@ def integrate(model, table, pulses, events, state, run, out, work):
                 if truncated:
                     hs = tb - t
                 if held:                # sliding on the boundary: x = +-D, x' = 0 until it ends
-                    t_new, ended = _slide(t, t + hs, x, mode, seg, model, table, pulses, active, counts)
+                    t_new, ended = _slide(t, t + hs, x, mode, seg, counts)
                     if sampled:
-                        n_samples, next_sample = _write_samples(t, t_new, x, 0.0, x, 0.0, mode, seg, model, table,
-                                                                pulses, active, samples_per_period, next_sample,
-                                                                n_samples, out)
+                        n_samples, next_sample = _write_samples(t, t_new, x, 0.0, x, 0.0, mode, seg,
+                                                                samples_per_period, next_sample, n_samples, out)
                     counts[C_STEPS] += 1
                     t = t_new
                     if ended != 0:
@@ -753,10 +817,10 @@ def integrate(model, table, pulses, events, state, run, out, work):
                             mode = DISENGAGED
                             if sampled:
                                 event_counts[E_LEAVES] += 1
-                        a0 = _accel(t, x, v, mode, seg, model, table, pulses, active)
+                        a0 = _accel(t, x, v, mode, seg)
                         counts[C_EVALS] += 1
                     continue
-                x1, v1, err = _step(t, x, v, a0, hs, mode, seg, model, table, pulses, active, run, counts)
+                x1, v1, err = _step(t, x, v, a0, hs, mode, seg, run, counts)
                 if (math.isnan(err) or err > 1.0) and fixed_steps == 0:
                     # rejected, NaN included: a step grown in an exact free flight (zero
                     # error) may overflow on the stiff contact it then meets; shrink it
@@ -771,24 +835,21 @@ def integrate(model, table, pulses, events, state, run, out, work):
                     break
                 theta, t_new, boundary, v_event = -1.0, t + hs, 0.0, v1
                 if _near_boundary(x, v, x1, v1, hs, mode, model[M_BACKLASH]):
-                    theta, t_new, boundary, v_event = _crossing(t, x, v, a0, x1, v1, hs, tb, mode, seg, model, table,
-                                                                pulses, active, counts)
+                    theta, t_new, boundary, v_event = _crossing(t, x, v, a0, x1, v1, hs, tb, mode, seg, counts)
                 if theta > 0.0:
                     x1, v1 = boundary, v_event
-                a1 = _accel(t_new, x1, v1, mode, seg, model, table, pulses, active)
+                a1 = _accel(t_new, x1, v1, mode, seg)
                 counts[C_EVALS] += 1
                 if tangent and sampled and t_new > t:
                     p11, p21, p12, p22, minus_trace = _tangent_step(t, t_new - t, theta > 0.0 or fixed_steps > 0,
-                                                                    mode, seg, model, table, kx, kv,
-                                                                    p11, p21, p12, p22)
+                                                                    mode, seg, kx, kv, p11, p21, p12, p22)
                     sums[S_TRACE] -= minus_trace
                     if not (abs(p11) + abs(p21) + abs(p12) + abs(p22) < DIVERGED_TANGENT):
                         status = DIVERGED
                         break
                 if sampled:
-                    n_samples, next_sample = _write_samples(t, t_new, x, v, x1, v1, mode, seg, model, table,
-                                                            pulses, active, samples_per_period, next_sample,
-                                                            n_samples, out)
+                    n_samples, next_sample = _write_samples(t, t_new, x, v, x1, v1, mode, seg, samples_per_period,
+                                                            next_sample, n_samples, out)
                 counts[C_STEPS] += 1
                 stalls = stalls + 1 if t_new - t <= 1e-15 * period else 0
                 if stalls > STALLS:
@@ -797,10 +858,9 @@ def integrate(model, table, pulses, events, state, run, out, work):
                 t, x, v, a0 = t_new, x1, v1, a1
                 if theta > 0.0:
                     v_minus, a_minus = v, a0
-                    v, mode, what, r, run_length, held = _state_event(t, v, mode, boundary, seg, model, table, pulses,
-                                                                      active, chatter_velocity, log, counts,
-                                                                      run_length)
-                    a0 = _accel(t, x, v, mode, seg, model, table, pulses, active)
+                    v, mode, what, r, run_length, held = _state_event(t, v, mode, boundary, seg, chatter_velocity,
+                                                                      log, counts, run_length)
+                    a0 = _accel(t, x, v, mode, seg)
                     counts[C_EVALS] += 1
                     if sampled:
                         event_counts[what] += 1
@@ -822,16 +882,17 @@ def integrate(model, table, pulses, events, state, run, out, work):
             t = tb
         if status != OK:
             break
-        poincare[k + 1, 0] = x
-        poincare[k + 1, 1] = v
+        poincare[k + 1, Y_X] = x
+        poincare[k + 1, Y_V] = v
         poincare_mode[k + 1] = mode
         if tangent and sampled:
             r11 = math.hypot(p11, p21)
             if not (r11 > 0.0 and r11 < math.inf):
                 status = DIVERGED
                 break
-            growth[done, 2], growth[done, 3], growth[done, 4], growth[done, 5] = p11, p21, p12, p22
-            growth[done, 0], growth[done, 1], p11, p21, p12, p22 = qr(p11, p21, p12, p22, r11, singular)
+            growth[done, G_P11], growth[done, G_P21], growth[done, G_P12], growth[done, G_P22] = p11, p21, p12, p22
+            log_r11, log_r22, p11, p21, p12, p22 = qr(p11, p21, p12, p22, r11, singular)
+            growth[done, G_LOG_R11], growth[done, G_LOG_R22] = log_r11, log_r22
             singular = False
             done += 1
     return status, n_samples, done
@@ -843,15 +904,16 @@ def advance(model, table, pulses, events, states, modes, periods, rtol, atol, ma
     ``periods`` mesh periods in place (everything in the models is periodic with the mesh
     period, so a state at a period start may restart at tau = 0); per-state status."""
     out = (np.empty(0), np.empty((0, 2)), np.empty(0, dtype=np.int64), np.empty((0, 2)),
-           np.empty((periods + 1, 2)), np.empty(periods + 1, dtype=np.int64), np.empty((0, 5)),
-           np.zeros(N_COUNTS, dtype=np.int64), np.zeros(N_EVENTS, dtype=np.int64), np.empty((0, 2)), np.zeros(2))
-    work = (np.zeros(pulses.shape[0], dtype=np.bool_), np.empty(6), np.empty(6))
+           np.empty((periods + 1, 2)), np.empty(periods + 1, dtype=np.int64), np.empty((0, N_LOG)),
+           np.zeros(N_COUNTS, dtype=np.int64), np.zeros(N_EVENTS, dtype=np.int64), np.empty((0, N_GROWTH)),
+           np.zeros(N_SUMS))
+    work = (np.zeros(pulses.shape[0], dtype=np.bool_), np.empty(N_STAGES), np.empty(N_STAGES))
     run = (periods, periods, 1, rtol, atol, max_steps, chatter_velocity, 0, False, False)
-    poincare, poincare_mode, counts = out[4], out[5], out[7]
+    poincare, poincare_mode, counts = out[O_POINCARE], out[O_POINCARE_MODE], out[O_COUNTS]
     for i in range(states.shape[0]):
         counts[:] = 0
-        st, _, _ = integrate(model, table, pulses, events, (states[i, 0], states[i, 1], modes[i]), run, out, work)
-        states[i, 0] = poincare[periods, 0]
-        states[i, 1] = poincare[periods, 1]
+        st, _, _ = integrate(model, table, pulses, events, (states[i, Y_X], states[i, Y_V], modes[i]), run, out, work)
+        states[i, Y_X] = poincare[periods, Y_X]
+        states[i, Y_V] = poincare[periods, Y_V]
         modes[i] = poincare_mode[periods]
         status[i] = st

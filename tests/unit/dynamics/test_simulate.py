@@ -118,9 +118,8 @@ def test_newton_polishing_reaches_the_closed_form_crossing(offset):
     root = brentq(lambda t: x(t) - p.backlash, 0.0, 2.5, xtol=1e-15, rtol=1e-15)
     guess = root + offset
     counts = np.zeros(6, dtype=np.int64)
-    seg = K._piece(args.table, args.events, 0, 0.0, p.period)
-    t, v_end = K._polish_crossing(guess, x(guess), v(guess), p.backlash, K.DISENGAGED, seg, args.numbers, args.table,
-                                  args.pulses, np.zeros(0, dtype=np.bool_), counts)
+    seg = K._segment(args.numbers, args.table, args.pulses, np.zeros(0, dtype=np.bool_), args.events, 0, 0.0, p.period)
+    t, v_end = K._polish_crossing(guess, x(guess), v(guess), p.backlash, K.DISENGAGED, seg, counts)
     assert t == pytest.approx(root, abs=1e-12)
     assert v_end == pytest.approx(v(root), abs=1e-12)
     assert counts[K.C_EVALS] >= 8                # at least two Newton steps were needed

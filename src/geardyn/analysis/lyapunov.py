@@ -178,8 +178,10 @@ class VariationalRun:
         return (self.trace_integral + 2.0 * self.log_reset) / self.elapsed if self.elapsed else math.nan
 
 
-_COUNT_NAMES = ("steps", "rejected", "evaluations", "rebounds", "entries", "sticks", "kinks", "contact_exits",
-                "grazing")
+#: The names of ``VariationalRun.counts`` and the kernel's counter (C_*) or event (E_*) each reads.
+_STEP_COUNTS = {"steps": L.C_STEPS, "rejected": L.C_REJECTED, "evaluations": L.C_EVALS}
+_EVENT_COUNTS = {"rebounds": L.E_REBOUNDS, "entries": L.E_ENTRIES, "sticks": L.E_STICKS, "kinks": L.E_KINKS,
+                 "contact_exits": L.E_LEAVES, "grazing": L.E_GRAZING}
 
 
 def variational_run(model: Model, params: DimensionlessParameters, periods: int = 200, transient: int = 300,
@@ -196,13 +198,12 @@ def variational_run(model: Model, params: DimensionlessParameters, periods: int 
     x_start, v_start = check_state(x0)
     run = run_kernel(model.kernel_arguments(params), (x_start, v_start), periods, transient, integration,
                      restart=restart, tangent=True)
-    counts, sums = run.counts, run.sums
-    names = dict(zip(("steps", "rejected", "evaluations"), (counts[L.C_STEPS], counts[L.C_REJECTED],
-                                                           counts[L.C_EVALS])))
-    names.update(zip(_COUNT_NAMES[3:], run.events))
+    sums = run.sums
+    counts = {name: int(run.counts[i]) for name, i in _STEP_COUNTS.items()}
+    counts.update((name, int(run.events[i])) for name, i in _EVENT_COUNTS.items())
     return VariationalRun(growth=run.growth, poincare=run.poincare, poincare_contact=run.poincare_mode,
                           trace_integral=float(sums[L.S_TRACE]), log_reset=float(sums[L.S_LOG_RESET]),
-                          counts={name: int(c) for name, c in names.items()}, status=run.status,
+                          counts=counts, status=run.status,
                           period=params.period)
 
 
@@ -241,7 +242,7 @@ class LyapunovComparison:
     def worst_periods(self, n: int = 5) -> np.ndarray:
         """Indices of the ``n`` periods whose per-period growth differs most."""
         m = min(self.benettin_growth.size, self.saltation_growth.shape[0])
-        diff = np.abs(self.benettin_growth[:m] - self.saltation_growth[:m, 0])
+        diff = np.abs(self.benettin_growth[:m] - self.saltation_growth[:m, L.G_LOG_R11])
         return np.argsort(diff)[::-1][:n]
 
 

@@ -29,9 +29,9 @@ from typing import Protocol
 
 import numpy as np
 
-from geardyn.dynamics.layout import E_KINKS
 from geardyn.dynamics.codes import ImpactKind, Outcome, Status
 from geardyn.dynamics.kernel_run import monodromy, run_kernel
+from geardyn.dynamics.layout import E_KINKS, L_KIND, L_OUTCOME, L_VELOCITY
 from geardyn.dynamics.simulate import Integration, Model, check_state, simulate
 from geardyn.parameters.dimensionless import DimensionlessParameters
 from geardyn.physics.errors import InvalidParameter, check_count
@@ -91,8 +91,8 @@ def impact_signature(log: np.ndarray) -> tuple[tuple, np.ndarray]:
     impacts and their number here is set by the chatter threshold. The sequence is read
     cyclically and given in its least rotation, so that an impact crossing the section does
     not change it. ``approach`` holds |v_in| of the impacts that are not in a chattering run."""
-    rows = log[log[:, 1] >= int(ImpactKind.SURFACE_BOUNDARY)]
-    events = [(int(k), int(o)) for k, o in zip(rows[:, 1], rows[:, 4])]
+    rows = log[log[:, L_KIND] >= int(ImpactKind.SURFACE_BOUNDARY)]
+    events = [(int(k), int(o)) for k, o in zip(rows[:, L_KIND], rows[:, L_OUTCOME])]
     n = len(events)
     in_chatter = np.zeros(n, dtype=bool)
     stick = int(Outcome.STICK)
@@ -104,7 +104,7 @@ def impact_signature(log: np.ndarray) -> tuple[tuple, np.ndarray]:
                 j = (j - 1) % n
     kept = [e for e, c in zip(events, in_chatter) if not c]
     rotations = [tuple(kept[i:] + kept[:i]) for i in range(len(kept))] or [()]
-    return min(rotations), np.abs(rows[~in_chatter, 2])
+    return min(rotations), np.abs(rows[~in_chatter, L_VELOCITY])
 
 
 @dataclass(frozen=True)

@@ -15,7 +15,21 @@ from geardyn.dynamics import _kernels as K
 from geardyn.dynamics._jit import cached
 from geardyn.dynamics.codes import Contact
 from geardyn.dynamics.integration import Integration
-from geardyn.dynamics.layout import C_LOG, N_COUNTS, N_EVENTS, run_settings
+from geardyn.dynamics.layout import (
+    C_LOG,
+    G_LOG_R11,
+    G_LOG_R22,
+    G_P11,
+    G_P22,
+    N_COUNTS,
+    N_EVENTS,
+    N_GROWTH,
+    N_LOG,
+    N_STAGES,
+    N_SUMS,
+    Y_X,
+    run_settings,
+)
 
 if TYPE_CHECKING:
     from geardyn.dynamics.models import KernelArguments
@@ -52,7 +66,7 @@ def exponents(growth: np.ndarray, period: float) -> tuple[float, float]:
     if growth.shape[0] == 0:
         return math.nan, math.nan
     s = growth.sum(axis=0) / (growth.shape[0] * period)
-    return float(s[0]), float(s[1])
+    return float(s[G_LOG_R11]), float(s[G_LOG_R22])
 
 
 def monodromy(tangents: np.ndarray) -> np.ndarray:
@@ -106,10 +120,10 @@ def run_kernel(args: KernelArguments, x0: tuple[float, float], periods: int, tra
     total = transient + periods
     n = periods * samples_per_period
     out = (np.empty(n), np.empty((n, 2)), np.empty(n, dtype=np.int64), np.empty((n, 2)),
-           np.full((total + 1, 2), np.nan), np.zeros(total + 1, dtype=np.int64), np.empty((log_capacity, 5)),
+           np.full((total + 1, 2), np.nan), np.zeros(total + 1, dtype=np.int64), np.empty((log_capacity, N_LOG)),
            np.zeros(N_COUNTS, dtype=np.int64), np.zeros(N_EVENTS, dtype=np.int64),
-           np.empty((periods if tangent else 0, 6)), np.zeros(2))
-    work = (np.zeros(args.pulses.shape[0], dtype=np.bool_), np.empty(6), np.empty(6))
+           np.empty((periods if tangent else 0, N_GROWTH)), np.zeros(N_SUMS))
+    work = (np.zeros(args.pulses.shape[0], dtype=np.bool_), np.empty(N_STAGES), np.empty(N_STAGES))
     i = integration
     settings = run_settings(total, transient, samples_per_period, i.rtol, i.atol, i.max_steps, i.chatter_velocity,
                             i.fixed_steps, restart, tangent)
@@ -120,15 +134,15 @@ def run_kernel(args: KernelArguments, x0: tuple[float, float], periods: int, tra
     logged = min(int(counts[C_LOG]), log_capacity)
     return KernelRun(status=int(status), time=out_t[:samples], y=out_y[:samples], mode=out_mode[:samples],
                      force=out_force[:samples], poincare=poincare, poincare_mode=poincare_mode, log=log[:logged],
-                     counts=counts, events=events, growth=growth[:done, :2], tangents=growth[:done, 2:],
-                     sums=sums)
+                     counts=counts, events=events, growth=growth[:done, G_LOG_R11:G_LOG_R22 + 1],
+                     tangents=growth[:done, G_P11:G_P22 + 1], sums=sums)
 
 
 def advance(args: KernelArguments, states: np.ndarray, periods: int, integration: Integration) -> int:
     """Advance each state of ``states`` (n, 2) of the model ``args`` by ``periods`` mesh
     periods from tau = 0, in place (the kernel's batch map, one fresh run per state); the
     worst status of the runs."""
-    modes = np.array([initial_mode(x, args.backlash) for x in states[:, 0]], dtype=np.int64)
+    modes = np.array([initial_mode(x, args.backlash) for x in states[:, Y_X]], dtype=np.int64)
     status = np.zeros(len(states), dtype=np.int64)
     i = integration
     K.advance(args.numbers, args.table, args.pulses, args.events, states, modes, periods, i.rtol, i.atol,

@@ -43,7 +43,7 @@ from geardyn.dynamics.codes import (
     PulseTime,
     StartState,
 )
-from geardyn.dynamics.layout import M_BACKLASH, model_numbers
+from geardyn.dynamics.layout import COL_K_C, M_BACKLASH, P_A, P_B, model_numbers
 from geardyn.dynamics.tables import PhaseTable, tabulate
 from geardyn.parameters.calibration import DEFAULT_STIFFNESS
 from geardyn.parameters.dimensionless import SI_RANGES, DimensionlessParameters, scales
@@ -281,7 +281,7 @@ def pulse_rows(pulses: np.ndarray, widths: np.ndarray) -> np.ndarray:
 def time_events(table: PhaseTable, rows: np.ndarray) -> np.ndarray:
     """The sorted phases in [0, 1] where every step ends: the table's piece boundaries and
     the ends of every pulse window."""
-    return np.unique(np.concatenate([table.breaks, rows[:, 0], rows[:, 1]]))
+    return np.unique(np.concatenate([table.breaks, rows[:, P_A], rows[:, P_B]]))
 
 
 @dataclass(frozen=True)
@@ -402,7 +402,7 @@ class ImpactModel:
 def contact_stiffness(model: ImpactFreeModel | ImpactModel, phase: float) -> float:
     """k_c at a mesh phase: kbar for the impact-free model, kbar sum_c h_c L_c for the impact
     model (the stiffness that the boundary impact force and the static contact see)."""
-    return float(phase_table(model)(phase)[0, 0])
+    return float(phase_table(model)(phase)[COL_K_C, 0])
 
 
 def start_point(model: ImpactFreeModel | ImpactModel, params: DimensionlessParameters,

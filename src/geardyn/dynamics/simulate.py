@@ -90,13 +90,13 @@ def simulate(model: Model, params: DimensionlessParameters, periods: int = 100, 
                      integration.samples_per_period, integration.log_capacity, tangent=bool(lyapunov))
     exponents = lyapunov_exponents(run.growth, params.period) if lyapunov else None
     log, counts = run.log, run.counts
-    impacts = {"time": log[:, 0], "kind": log[:, 1].astype(np.int64), "velocity": log[:, 2],
-               "force": log[:, 3], "outcome": log[:, 4].astype(np.int64)}
+    impacts = {"time": log[:, L.L_TIME], "kind": log[:, L.L_KIND].astype(np.int64), "velocity": log[:, L.L_VELOCITY],
+               "force": log[:, L.L_FORCE], "outcome": log[:, L.L_OUTCOME].astype(np.int64)}
     phase = (run.time / params.period) % 1.0
     pairs = np.where(run.mode == Contact.DISENGAGED, 0, np.where(phase < model.excitation.double_zone_fraction, 2, 1))
     return Trajectory(
         model=model.name, params=params, transient=transient, periods=periods,
-        time=run.time, x=run.y[:, 0], v=run.y[:, 1], contact=run.mode, pairs=pairs, force=run.force,
+        time=run.time, x=run.y[:, L.Y_X], v=run.y[:, L.Y_V], contact=run.mode, pairs=pairs, force=run.force,
         poincare=run.poincare, poincare_contact=run.poincare_mode, impacts=impacts, status=Status(run.status),
         counts={"steps": int(counts[L.C_STEPS]), "rejected": int(counts[L.C_REJECTED]),
                 "impacts_logged": len(log), "impacts": int(counts[L.C_LOG]),

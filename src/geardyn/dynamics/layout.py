@@ -58,14 +58,15 @@ N_SUMS = 2
 #: The length of the work arrays kx, kv: the Jacobian at each stage of an RKF45 step.
 N_STAGES = 6
 
-#: What the kernel's helpers need to know about the current time-event interval and the
-#: model, built where the interval changes: the interval's period start ``t_start`` and the
-#: mesh ``period`` (tau), the phase ``piece_start`` of its piece of the table, the piece's
-#: ``first`` sub-segment, their ``count`` and ``density`` (sub-segments per unit phase); the
-#: packed model numbers (M_*), the packed phase table (T_*), the pulse rows (P_*) and
-#: ``active``, which of them act in the interval (the kernel's work array, refilled per interval).
 Segment = namedtuple("Segment", ("t_start", "period", "piece_start", "first", "count", "density", "model", "table",
                                  "pulses", "active"))
+Segment.__doc__ = """What the kernel's helpers need to know about the current time-event interval
+and the model, built where the interval changes: the start ``t_start`` of the interval's
+mesh period and the ``period`` (tau), the phase ``piece_start`` of its piece of the phase
+table, the piece's ``first`` sub-segment, their ``count`` and ``density`` (sub-segments per
+unit phase); the packed ``model`` numbers (M_*), the packed phase ``table`` (T_*), the
+``pulses`` rows (P_*) and ``active``, which of them act in the interval (the kernel's work
+array, refilled per interval)."""
 
 
 def model_numbers(kind: int, load: float, omega: float, damping: float, error: float, backlash: float,

@@ -899,15 +899,26 @@ def integrate(model, table, pulses, events, state, run, out, work):
 
 
 @jit
+def buffers(samples, periods, log_capacity, growth_rows, pulse_rows):
+    """The arrays a run of :func:`integrate` writes, in the O_* order: room for ``samples``
+    samples, the state at each of ``periods`` + 1 period starts (NaN until written),
+    ``log_capacity`` impact-log rows, the counters, ``growth_rows`` rows of the tangent's
+    growth; and its work arrays (the active flags of ``pulse_rows`` pulse rows, two RKF45
+    stage buffers)."""
+    out = (np.empty(samples), np.empty((samples, 2)), np.empty(samples, dtype=np.int64), np.empty((samples, 2)),
+           np.full((periods + 1, 2), np.nan), np.zeros(periods + 1, dtype=np.int64), np.empty((log_capacity, N_LOG)),
+           np.zeros(N_COUNTS, dtype=np.int64), np.zeros(N_EVENTS, dtype=np.int64), np.empty((growth_rows, N_GROWTH)),
+           np.zeros(N_SUMS))
+    work = (np.zeros(pulse_rows, dtype=np.bool_), np.empty(N_STAGES), np.empty(N_STAGES))
+    return out, work
+
+
+@jit
 def advance(model, table, pulses, events, states, modes, periods, rtol, atol, max_steps, chatter_velocity, status):
     """Advance each state (x, v) of ``states`` (m, 2) with contact mode ``modes`` by
     ``periods`` mesh periods in place (everything in the models is periodic with the mesh
     period, so a state at a period start may restart at tau = 0); per-state status."""
-    out = (np.empty(0), np.empty((0, 2)), np.empty(0, dtype=np.int64), np.empty((0, 2)),
-           np.empty((periods + 1, 2)), np.empty(periods + 1, dtype=np.int64), np.empty((0, N_LOG)),
-           np.zeros(N_COUNTS, dtype=np.int64), np.zeros(N_EVENTS, dtype=np.int64), np.empty((0, N_GROWTH)),
-           np.zeros(N_SUMS))
-    work = (np.zeros(pulses.shape[0], dtype=np.bool_), np.empty(N_STAGES), np.empty(N_STAGES))
+    out, work = buffers(0, periods, 0, 0, pulses.shape[0])
     run = (periods, periods, 1, rtol, atol, max_steps, chatter_velocity, 0, False, False)
     poincare, poincare_mode, counts = out[O_POINCARE], out[O_POINCARE_MODE], out[O_COUNTS]
     for i in range(states.shape[0]):

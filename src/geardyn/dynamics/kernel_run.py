@@ -21,12 +21,6 @@ from geardyn.dynamics.layout import (
     G_LOG_R22,
     G_P11,
     G_P22,
-    N_COUNTS,
-    N_EVENTS,
-    N_GROWTH,
-    N_LOG,
-    N_STAGES,
-    N_SUMS,
     Y_X,
     run_settings,
 )
@@ -119,11 +113,7 @@ def run_kernel(args: KernelArguments, x0: tuple[float, float], periods: int, tra
     _before_the_first_run()
     total = transient + periods
     n = periods * samples_per_period
-    out = (np.empty(n), np.empty((n, 2)), np.empty(n, dtype=np.int64), np.empty((n, 2)),
-           np.full((total + 1, 2), np.nan), np.zeros(total + 1, dtype=np.int64), np.empty((log_capacity, N_LOG)),
-           np.zeros(N_COUNTS, dtype=np.int64), np.zeros(N_EVENTS, dtype=np.int64),
-           np.empty((periods if tangent else 0, N_GROWTH)), np.zeros(N_SUMS))
-    work = (np.zeros(args.pulses.shape[0], dtype=np.bool_), np.empty(N_STAGES), np.empty(N_STAGES))
+    out, work = K.buffers(n, total, log_capacity, periods if tangent else 0, args.pulses.shape[0])
     i = integration
     settings = run_settings(total, transient, samples_per_period, i.rtol, i.atol, i.max_steps, i.chatter_velocity,
                             i.fixed_steps, restart, tangent)

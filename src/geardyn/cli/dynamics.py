@@ -14,7 +14,6 @@ from geardyn.cli.app import (
     OverwriteOpt,
     TransientOpt,
     _claim,
-    _config,
     _emit,
     _figure_prefix,
     _pair_source,
@@ -26,18 +25,16 @@ from geardyn.cli.app import (
 )
 from geardyn.cli.options import (
     ModelChoice,
-    ModelOptions,
     RtolOpt,
     StartStateOpt,
     X0Opt,
-    build_models,
     initial_state,
     typed_options,
 )
 from geardyn.cli.shared import (
     _integration,
     _operating_row,
-    _parameters,
+    _models_at,
     _speed_row,
     dynamic_options,
 )
@@ -67,7 +64,7 @@ def simulate(ctx: typer.Context, model: Annotated[ModelChoice, typer.Option(help
     from geardyn.dynamics.codes import Status
     from geardyn.io.runs import trajectory_run
 
-    options, origin = ModelOptions.of(shared), initial_state(x0, start_state)
+    origin = initial_state(x0, start_state)
     if plot is not None and (plot.endswith(("/", "\\")) or Path(plot).name in ("", ".", "..")):
         raise InvalidParameter("plot", f"must be a file name prefix such as case2, got {plot!r}")
     prefix, suffix = _figure_prefix(plot)
@@ -75,8 +72,8 @@ def simulate(ctx: typer.Context, model: Annotated[ModelChoice, typer.Option(help
                                             for k in ("phase", "poincare", "force", "time", "spectrum")}
     out_target = _target(out_file, "trajectory")
     _claim(out_target, *plot_targets.values(), overwrite=overwrite)
-    (m,) = build_models(model.value, options, _config(config).gear_pair()).values()
-    params, operating = _parameters(ctx, m, shared, load=load, omega=omega, damping=damping, error=error, backlash=backlash)
+    models, params, operating = _models_at(ctx, model.value, shared, config)
+    (m,) = models.values()
     run = trajectory_run(m, params, periods=periods, transient=transient, x0=origin, integration=_integration(rtol),
                          lyapunov=lyapunov, out=out_target, pair_source=_pair_source(config), operating_point=operating)
     tr, summary, payload = run.trajectory, run.summary, run.record()
@@ -136,9 +133,9 @@ def orbit(ctx: typer.Context, model: Annotated[ModelChoice, typer.Option(help="i
     Defaults: the paper's Case 1 (F 0.5, omega 1.2, xi 0.05, eps 0.12)."""
     from geardyn.io.runs import orbit_run
 
-    options, origin = ModelOptions.of(shared), initial_state(x0, start_state)
-    (m,) = build_models(model.value, options, _config(config).gear_pair()).values()
-    params, operating = _parameters(ctx, m, shared, load=load, omega=omega, damping=damping, error=error, backlash=backlash)
+    origin = initial_state(x0, start_state)
+    models, params, operating = _models_at(ctx, model.value, shared, config)
+    (m,) = models.values()
     run = orbit_run(m, params, period, origin, transient=transient, operating_point=operating)
     found, si, payload = run.orbit, run.si, run.record()
     rows = [("converged", f"{found.converged} ({found.iterations} Newton steps, residual {found.residual:.2e})"),

@@ -14,11 +14,14 @@ from geardyn.cli.app import (
     PowerOpt,
     SpeedOpt,
     TorqueOpt,
+    _config,
     _not_with,
     err,
 )
 from geardyn.cli.options import (
     MODEL_OPTIONS,
+    ModelOptions,
+    build_models,
     shared_options,
 )
 from geardyn.physics.errors import InvalidParameter, check_count
@@ -64,16 +67,23 @@ PHYSICAL = {"speed": "speed_rpm", "torque": "torque_Nm", "power": "power_W", "ba
             "error_um": "error_um", "damping_ratio": "damping_ratio"}
 
 
-def _parameters(ctx: typer.Context, model, shared: dict, **numbers: float) -> tuple:
-    """A command's dimensionless parameters and, where it was given one, its physical
-    operating point (an :class:`~geardyn.parameters.operating_point.AtOperatingPoint`,
-    else None): ``numbers`` the command's dimensionless numbers (load, omega, damping,
-    error, backlash), ``shared`` its shared options (the operating point, the restitution
-    and the model options), ``ctx`` its typer context (which tells an option typed from its
-    default). An operating point is refused beside any dimensionless number given on the
-    command line."""
+#: The dimensionless numbers every dynamic command takes (by the name of its argument).
+NUMBERS = ("load", "omega", "damping", "error", "backlash")
+
+
+def _models_at(ctx: typer.Context, kind: str, shared: dict, config) -> tuple[dict, object, object]:
+    """A dynamic command's models of ``kind`` (by name) on the pair of ``config``, with its
+    model options, and its dimensionless parameters and, where it was given one, its
+    physical operating point (an :class:`~geardyn.parameters.operating_point.AtOperatingPoint`,
+    else None): from the command's dimensionless numbers (:data:`NUMBERS`, read from its
+    typer context ``ctx``, which also tells an option typed from its default) or from its
+    shared options (the operating point, the restitution). An operating point is refused
+    beside any dimensionless number given on the command line."""
     from geardyn.parameters.operating_point import OperatingPointSI, parameters_at
 
+    models = build_models(kind, ModelOptions.of(shared), _config(config).gear_pair())
+    model = next(iter(models.values()))
+    numbers = {name: ctx.params[name] for name in NUMBERS}
     given = {field: shared[name] for name, field in PHYSICAL.items() if shared[name] is not None}
     if given:
         for name in numbers:
@@ -83,9 +93,10 @@ def _parameters(ctx: typer.Context, model, shared: dict, **numbers: float) -> tu
         for name in ("speed", "backlash_um"):
             if PHYSICAL[name] not in given:
                 raise InvalidParameter(name, f"the operating point needs --{name.replace('_', '-')}")
-    return parameters_at(model.excitation.pair, numbers, OperatingPointSI(**given) if given else None,
-                         restitution=shared["restitution"], law=shared["law"],
-                         impact_stiffness=shared["impact_stiffness"], coupling=model.excitation.coupling)
+    params, operating = parameters_at(model.excitation.pair, numbers, OperatingPointSI(**given) if given else None,
+                                      restitution=shared["restitution"], law=shared["law"],
+                                      impact_stiffness=shared["impact_stiffness"], coupling=model.excitation.coupling)
+    return models, params, operating
 
 
 def _operating_row(operating) -> list[tuple[str, str]]:

@@ -16,7 +16,6 @@ from geardyn.cli.app import (
     OverwriteOpt,
     PlotOpt,
     _claim,
-    _config,
     _emit,
     _pair_source,
     _plot,
@@ -30,11 +29,9 @@ from geardyn.cli.app import (
 from geardyn.cli.options import (
     ContinuationChoice,
     ModelChoice,
-    ModelOptions,
     ModelsChoice,
     SweepChoice,
     VaryChoice,
-    build_models,
     choices,
     initial_state,
     typed_options,
@@ -44,7 +41,7 @@ from geardyn.cli.shared import (
     _executor,
     _integration,
     _operating_row,
-    _parameters,
+    _models_at,
     dynamic_options,
 )
 from geardyn.physics.errors import InvalidParameter
@@ -75,11 +72,10 @@ def continuation(ctx: typer.Context, vary: Annotated[VaryChoice, typer.Option(he
     period-doubling cascade followed. Defaults: Table 7's base point (F 0.1, omega 1.2, xi 0.15, eps 0.2)."""
     from geardyn.io.sweep_runs import continuation_run
 
-    options = ModelOptions.of(shared)
     plot_target = _target(plot, "plot", "plot")
     _claim(plot_target, overwrite=overwrite)
-    (m,) = build_models(model.value, options, _config(config).gear_pair()).values()
-    base, operating = _parameters(ctx, m, shared, load=load, omega=omega, damping=damping, error=error, backlash=backlash)
+    models, base, operating = _models_at(ctx, model.value, shared, config)
+    (m,) = models.values()
     run = continuation_run(m, base, vary.value, start, stop, period=period, x0=x0, max_period=max_period,
                            sweep_values=sweep_values, operating_point=operating)
     payload, rpm_per_omega = run.record(), run.rpm_per_omega
@@ -123,13 +119,12 @@ def bifurcation(ctx: typer.Context, model: Annotated[ModelsChoice, typer.Option(
     from geardyn.analysis.sweep import axis
     from geardyn.io.sweep_runs import bifurcation_study
 
-    options, origin = ModelOptions.of(shared), initial_state(x0, start_state)
+    origin = initial_state(x0, start_state)
     values = axis(start, stop, num)
     out_target, plot_target = _target(out_file, "sweep"), _target(plot, "plot", "plot")
     _claim(out_target, plot_target, overwrite=overwrite)
     executor = _executor(workers, scheduler)
-    models = build_models(model.value, options, _config(config).gear_pair())
-    base, operating = _parameters(ctx, next(iter(models.values())), shared, load=load, omega=omega, damping=damping, error=error, backlash=backlash)
+    models, base, operating = _models_at(ctx, model.value, shared, config)
     directions = 2 if continuation is ContinuationChoice.BOTH else 1
     with _Bar(num * directions * len(models), f"bifurcation over {vary.value}", as_json) as advance:
         run = bifurcation_study(models, base, vary.value, values, refine=refine, operating_point=operating,
@@ -188,13 +183,13 @@ def response(ctx: typer.Context, model: Annotated[ModelChoice, typer.Option(help
     from geardyn.analysis.sweep import axis
     from geardyn.io.sweep_runs import response_study
 
-    options, origin = ModelOptions.of(shared), initial_state(x0, start_state)
+    origin = initial_state(x0, start_state)
     values = axis(start, stop, num)
     out_target, plot_target = _target(out_file, "sweep"), _target(plot, "plot", "plot")
     _claim(out_target, plot_target, overwrite=overwrite)
     executor = _executor(workers, scheduler)
-    (m,) = build_models(model.value, options, _config(config).gear_pair()).values()
-    base, operating = _parameters(ctx, m, shared, load=load, omega=omega, damping=damping, error=error, backlash=backlash)
+    models, base, operating = _models_at(ctx, model.value, shared, config)
+    (m,) = models.values()
     with _Bar(num * (2 if direction is ContinuationChoice.BOTH else 1), f"response over {vary.value}", as_json) as advance:
         run = response_study(m, base, vary.value, values, direction=direction.value, operating_point=operating,
                              out=out_target, pair_source=_pair_source(config), transient=transient, samples=samples,
@@ -259,7 +254,7 @@ def parameter_map(ctx: typer.Context, model: Annotated[ModelChoice, typer.Option
     from geardyn.analysis.sweep import axis
     from geardyn.io.runs import map_run
 
-    options, origin = ModelOptions.of(shared), initial_state(x0, start_state)
+    origin = initial_state(x0, start_state)
     names = _pair_option("vary", vary, str)
     starts, stops = _pair_option("start", start, float), _pair_option("stop", stop, float)
     counts = _pair_option("num", num, int)
@@ -267,8 +262,8 @@ def parameter_map(ctx: typer.Context, model: Annotated[ModelChoice, typer.Option
     out_target, plot_target = _target(out_file, "map"), _target(plot, "plot", "plot")
     _claim(out_target, plot_target, overwrite=overwrite)
     executor = _executor(workers, scheduler)
-    (m,) = build_models(model.value, options, _config(config).gear_pair()).values()
-    base, operating = _parameters(ctx, m, shared, load=load, omega=omega, damping=damping, error=error, backlash=backlash)
+    models, base, operating = _models_at(ctx, model.value, shared, config)
+    (m,) = models.values()
     with _Bar(counts[0] * counts[1], f"map over {', '.join(names)}", as_json) as advance:
         result = map_run(m, base, axes[0], axes[1], out=out_target, pair_source=_pair_source(config),
                          operating_point=operating, transient=transient, samples=samples,

@@ -275,7 +275,8 @@ def cluster_executor(scheduler: str) -> Executor:
     except ImportError:
         raise InvalidParameter("scheduler", "needs dask[distributed]: pip install 'geardyn[dask]'") from None
     try:
-        return Client(scheduler, timeout=10).get_executor()
+        # not the process's default client: one that fails to start must not stay dask's scheduler
+        return Client(scheduler, timeout=10, set_as_default=False).get_executor()
     except (OSError, ValueError, TypeError, TimeoutError) as exc:
         reason = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
         raise InvalidParameter("scheduler", f"cannot reach a Dask scheduler at {scheduler!r}: {reason}") from None

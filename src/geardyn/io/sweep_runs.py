@@ -101,16 +101,12 @@ class BifurcationReport:
     located: dict[str, list[list[Bifurcation | None]]] | None
 
     def record(self) -> dict:
-        """The diagram as JSON: each model's sweeps with their transitions (in r/min over
-        speed; with their located value and the grid's where refined), their SI results at
+        """The diagram as JSON: each model's sweeps with their transitions (with their located
+        value and the grid's where refined; over speed in r/min too, of the located value), their SI results at
         an operating point, the first sweep's summary at the top level and, going both
         ways, the ranges where the two directions differ."""
         models = {name: [r.record() for r in runs] for name, runs in self.results.items()}
         record = {"vary": self.vary, "values": self.values.tolist(), "models": models}
-        if self.rpm_per_omega is not None:
-            record["omega_values"] = self.swept.tolist()
-            for t in (t for runs in models.values() for r in runs for t in r["transitions"]):
-                t["speed_rpm"] = t["value"] * self.rpm_per_omega
         for name, per_run in (self.located or {}).items():
             for entries, found in zip((r["transitions"] for r in models[name]), per_run):
                 for entry, b in zip(entries, found):
@@ -118,6 +114,10 @@ class BifurcationReport:
                     entry["located"] = None if b is None else b.record()
                     if b is not None:
                         entry["value"] = b.value
+        if self.rpm_per_omega is not None:
+            record["omega_values"] = self.swept.tolist()
+            for t in (t for runs in models.values() for r in runs for t in r["transitions"]):
+                t["speed_rpm"] = t["value"] * self.rpm_per_omega
         if self.operating_point is not None:
             record["operating_point"] = self.operating_point.record()
             for name, runs in self.results.items():

@@ -71,8 +71,6 @@ def test_an_unreachable_scheduler_is_refused_within_seconds():
     assert info.value.__cause__ is None and info.value.__suppress_context__   # one line, no traceback chain
 
 
-@pytest.mark.xfail(strict=True, reason="while its error is kept, a client that failed to start stays the current "
-                                       "client and dask's scheduler stays set to dask.distributed")
 def test_a_refused_address_leaves_dasks_configuration_as_it_was():
     before = dask.config.get("scheduler", None)
     with pytest.raises(InvalidParameter) as info:        # the caller keeps the error, as a REPL does

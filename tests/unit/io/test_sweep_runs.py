@@ -237,6 +237,15 @@ def test_refining_locates_the_transitions_on_continued_branches(refined):
     assert "omega_values" not in refined[True] and all("speed_rpm" not in t for t in entries)
 
 
+def test_over_speed_a_located_transition_says_the_speed_of_its_located_value():
+    # the speed is the located omega's, not the grid's: 0.7985317 of omega, not the grid's 0.775
+    record = bifurcation_study({"impact-free": FREE}, BASE, "speed", SPEEDS, operating_point=OP, refine=True,
+                               transient=50, samples=16).record()
+    (pd,) = [t for t in record["transitions"] if t["from"] == "period-1"]
+    assert pd["value"] == pytest.approx(PD_OMEGA, abs=1e-6) and pd["grid_value"] == pytest.approx(0.775)
+    assert pd["speed_rpm"] == pytest.approx(pd["value"] * UNIT, rel=1e-15)
+
+
 def test_hysteresis_only_when_both_directions_were_followed():
     models = {"impact-free": FREE, "impact": geardyn.ImpactModel()}
     values = [1.0, 1.2, 1.4]

@@ -66,10 +66,8 @@ def test_mesh_excitation(ratio, stiffness):
     try:
         ex = MeshExcitation(stiffness=stiffness, stiffness_ratio=ratio)
     except InvalidParameter as exc:
-        assert exc.field == "stiffness_ratio"
-        return
-    except ValueError:
-        assert stiffness == "cubic"           # an unknown representation (the CLI names it first)
+        # an unknown representation is named first, then a ratio that is not one
+        assert exc.field == ("stiffness" if stiffness == "cubic" else "stiffness_ratio")
         return
     assert stiffness != "cubic"
     assert ex.stiffness.value == stiffness

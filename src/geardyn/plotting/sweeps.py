@@ -82,8 +82,8 @@ def map_figure(result, model: str, base=None):
 
 #: Marker of each located bifurcation kind on a branch figure.
 BIFURCATION_MARKERS = {BifurcationKind.PERIOD_DOUBLING: ("o", "C3"), BifurcationKind.FOLD: ("s", "C2"),
-                       BifurcationKind.GRAZING: ("^", "C1"), BifurcationKind.IMPACT_COUNT_CHANGE: ("v", "C4"),
-                       BifurcationKind.IMPACT_SEQUENCE_CHANGE: ("D", "C5")}
+                       BifurcationKind.NEIMARK_SACKER: ("P", "C6"), BifurcationKind.GRAZING: ("^", "C1"),
+                       BifurcationKind.IMPACT_COUNT_CHANGE: ("v", "C4"), BifurcationKind.IMPACT_SEQUENCE_CHANGE: ("D", "C5")}
 
 
 def branches_figure(branches: list, vary: str, model: str, sweep=None, rpm_per_omega: float | None = None):

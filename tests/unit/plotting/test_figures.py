@@ -149,3 +149,12 @@ def test_a_period_one_poincare_map_is_one_point_without_an_offset(trajectory):
     assert point.get_xdata()[0] == trajectory.sampled_poincare[0, 0]
     assert f"1 distinct point of {len(trajectory.sampled_poincare)}" in ax.get_legend().get_texts()[0].get_text()
     assert not ax.xaxis.get_major_formatter().get_useOffset()
+
+
+def test_every_bifurcation_kind_has_its_own_marker():
+    # a branch figure marks each located bifurcation by its kind: a kind without a marker
+    # would end the figure in a KeyError, and two kinds with one marker could not be told apart
+    from geardyn.analysis.bifurcations import BifurcationKind
+
+    assert set(sweeps.BIFURCATION_MARKERS) == set(BifurcationKind)
+    assert len(set(sweeps.BIFURCATION_MARKERS.values())) == len(BifurcationKind)

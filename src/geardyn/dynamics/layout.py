@@ -4,7 +4,11 @@ of a pulse row, of the run settings, of the output arrays and their columns and 
 counters the kernel writes; the two builders that pack the numbers and the settings in
 that order; and the segment context the kernel's helpers share. Plain ints, so that the
 kernel reads them as compile-time constants; nothing outside this module indexes the
-kernel's tuples or arrays with a bare number."""
+kernel's tuples or arrays with a bare number.
+
+numba's disk cache watches the source of ``_kernels.py`` alone: after changing a constant
+here, touch ``_kernels.py`` (or remove its ``__pycache__``), or the cached machine code of a
+development checkout keeps the old value (an installed package compiles afresh)."""
 
 from __future__ import annotations
 

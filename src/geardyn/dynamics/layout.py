@@ -7,8 +7,8 @@ kernel reads them as compile-time constants; nothing outside this module indexes
 kernel's tuples or arrays with a bare number.
 
 numba's disk cache watches the source of ``_kernels.py`` alone: after changing a constant
-here, touch ``_kernels.py`` (or remove its ``__pycache__``), or the cached machine code of a
-development checkout keeps the old value (an installed package compiles afresh)."""
+here, touch ``_kernels.py`` (or remove its ``__pycache__``), or the cached machine code keeps
+the old value."""
 
 from __future__ import annotations
 

@@ -162,3 +162,20 @@ def test_tables_go_to_csv_with_units_in_the_header(runner, tmp_path):
     mine.write_text("a,b\n1,2\n", encoding="utf-8")
     assert_user_error(run(runner, "impact", "--out", mine, "--overwrite", "--json"), "not a geardyn")
     assert mine.read_text(encoding="utf-8") == "a,b\n1,2\n"
+
+
+def test_switching_says_how_long_its_impacts_last(runner):
+    # Table 1's pair: k_m 5.8425e8 N/m and m_e 3.86e-5 kg give omega_n 3.893e6 rad/s, a
+    # natural period of 1.614 us; the impacts last 2.07-2.36 us (Table 3's rows), 1.28-1.46
+    # natural periods, and the mesh period at 1000 r/min is 60 / (1000 x 21) = 2857 us
+    ts = ok_json(runner, "switching")["timescales"]
+    assert ts["natural_period_us"] == pytest.approx(1.614, rel=1e-3)
+    assert ts["mesh_period_us"] == pytest.approx(60e6 / 21000, rel=1e-12)
+    assert min(ts["over_natural_period"].values()) == pytest.approx(1.280, abs=1e-3)
+    assert max(ts["over_natural_period"].values()) == pytest.approx(1.460, abs=1e-3)
+    assert ts["impulsive"] is False and ts["impulsive_limit"] == 0.025
+    # printed: the two periods, and a warning on stderr that these are not impacts
+    result = run(runner, "switching", "--config", "steel_1to1", "--speed", "3000", "--power", "62832")
+    assert result.exit_code == 0
+    assert "137 us" in result.stdout and "1.06 to 1.21" in result.stdout
+    assert "warning:" in result.stderr and "not impacts" in result.stderr

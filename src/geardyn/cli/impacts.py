@@ -6,6 +6,7 @@ from __future__ import annotations
 from typing import Annotated
 
 import typer
+from rich.console import Group
 
 from geardyn.cli.app import (
     ConfigOpt,
@@ -18,6 +19,7 @@ from geardyn.cli.app import (
     _emit,
     _not_with,
     _plot,
+    _say,
     _table,
     _table_file,
     _target,
@@ -112,7 +114,7 @@ def switching(speed: Annotated[float, typer.Option(help="pinion speed (r/min)")]
               out_file: TableOpt = None, as_json: JsonOpt = False, plot: PlotOpt = None,
               overwrite: OverwriteOpt = False) -> None:
     """The seven stages of a meshing cycle and the four switching impact forces (Tables 3-5)."""
-    from geardyn.parameters.impacts import switching_cycle
+    from geardyn.parameters.impacts import switching_cycle, switching_timescales
     from geardyn.physics.operating import OperatingPoint
     from geardyn.physics.switching import cycle_force, switching_instants
 
@@ -123,7 +125,8 @@ def switching(speed: Annotated[float, typer.Option(help="pinion speed (r/min)")]
     op = OperatingPoint(speed, power)
     cycle = switching_cycle(gp, op, law=law, restitution=restitution, stiffness=stiffness, reading=reading,
                             lubrication=cfg.lubrication_model())
-    payload = cycle.record()
+    times = switching_timescales(gp, cycle)
+    payload = cycle.record() | {"timescales": times.record()}
     _table_file(out_target, cycle.stage_rows(), payload)
 
     def figure():
@@ -139,4 +142,15 @@ def switching(speed: Annotated[float, typer.Option(help="pinion speed (r/min)")]
                    ["stage", "duration (us)", "share (%)", "peak force (N)"],
                    [(st["name"].replace("_", " "), f"{st['duration_us']:.4f}", f"{st['percent']:.4f}",
                      f"{peaks[st['name']]:.3f}" if st["name"] in peaks else "") for st in payload["stages"]])
-    _emit(payload, as_json, table)
+    ts = payload["timescales"]
+    natural, mesh = ts["over_natural_period"].values(), ts["over_mesh_period"].values()
+    timing = _table("how long the impacts last", None, [
+        ("natural period 2 pi / omega_n, mesh period", f"{ts['natural_period_us']:.4g} us, {ts['mesh_period_us']:.4g} us"),
+        ("impact duration / natural period", f"{min(natural):.3g} to {max(natural):.3g} (impacts up to "
+                                             f"{ts['impulsive_limit']:g})"),
+        ("impact duration / mesh period", f"{min(mesh):.3g} to {max(mesh):.3g}")])
+    if not ts["impulsive"] and not as_json:
+        _say(f"the switching impacts last {min(natural):.3g} to {max(natural):.3g} natural periods of the pair, more "
+             f"than the {ts['impulsive_limit']:g} an impact may (docs/model.md 6.8): they are the mesh's own "
+             "vibration, not impacts", "warning:", "yellow")
+    _emit(payload, as_json, Group(table, timing))

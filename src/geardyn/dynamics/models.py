@@ -47,7 +47,7 @@ from geardyn.dynamics.codes import (
 from geardyn.dynamics.layout import COL_K_C, M_BACKLASH, P_A, P_B, model_numbers
 from geardyn.dynamics.tables import PhaseTable, tabulate
 from geardyn.parameters.calibration import DEFAULT_STIFFNESS
-from geardyn.parameters.dimensionless import SI_RANGES, DimensionlessParameters, scales
+from geardyn.parameters.dimensionless import DimensionlessParameters, natural_frequency
 from geardyn.parameters.paper import PAPER_POWER_W, PAPER_SPEEDS_RPM, table1_pair
 from geardyn.physics.contact import CONTACT_RANGES, ContactStiffness, HysteresisLaw
 from geardyn.physics.errors import InvalidParameter
@@ -384,9 +384,7 @@ class ImpactModel:
         pair = self.excitation.pair
         if self.pulse_time is PulseTime.REFERENCE:
             return pulses[:, 1] / MeshGeometry(pair).mesh_period(self.excitation.reference.speed_rpm)
-        # omega_n = sqrt(k_m / m_e) does not depend on the half backlash: any admissible one will do
-        omega_n = scales(pair, SI_RANGES["half_backlash"].low, self.excitation.coupling).natural_frequency
-        return pulses[:, 1] * omega_n / p.period
+        return pulses[:, 1] * natural_frequency(pair, self.excitation.coupling) / p.period
 
     def kernel_arguments(self, p: DimensionlessParameters) -> KernelArguments:
         rows = np.zeros((0, len(PULSE_COLUMNS)))

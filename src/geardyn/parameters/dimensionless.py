@@ -119,11 +119,16 @@ def nondimensionalise(pair: GearPair, op: OperatingPoint, half_backlash: float, 
     return params, sc
 
 
+def natural_frequency(pair: GearPair, coupling: bool = True) -> float:
+    """The pair's natural frequency omega_n = sqrt(k_m / m_e) (rad/s), k_m its mean mesh
+    stiffness (the half backlash does not enter)."""
+    return scales(pair, SI_RANGES["half_backlash"].low, coupling).natural_frequency
+
+
 def pinion_speed_rpm(pair: GearPair, omega: float, coupling: bool = True) -> float:
     """The pinion speed (r/min) at which the mesh frequency is ``omega`` times the pair's
-    natural frequency sqrt(k_m / m_e) (the half backlash does not enter)."""
-    omega_n = scales(pair, SI_RANGES["half_backlash"].low, coupling).natural_frequency
-    return omega * omega_n / (2.0 * math.pi) * 60.0 / pair.pinion.teeth
+    natural frequency sqrt(k_m / m_e)."""
+    return omega * natural_frequency(pair, coupling) / (2.0 * math.pi) * 60.0 / pair.pinion.teeth
 
 
 def dimensionalise(params: DimensionlessParameters, sc: Scales, pinion_teeth: int) -> dict[str, float]:

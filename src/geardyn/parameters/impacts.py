@@ -2,25 +2,19 @@
 one tooth pair at approach velocities by the energy method (paper 3.2: the contact law with
 the restitution given or calibrated, :func:`~geardyn.parameters.calibration.restitution_for`)
 or by the impulse method it is compared with (elastic Hertz point contact, n = 3/2, with the
-calibrated coefficient); and Tables 3-5, the switching impacts of a meshing cycle."""
+calibrated coefficient); Tables 3-5, the switching impacts of a meshing cycle; and where
+these impacts are impacts: their durations against the pair's natural period and the mesh
+period (docs/model.md 6.8)."""
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-from geardyn.parameters.calibration import (
-    DEFAULT_STIFFNESS,
-    restitution_for,
-    table2_contact_stiffness,
-)
-from geardyn.physics.contact import (
-    EXPONENTS,
-    ContactLaw,
-    ContactStiffness,
-    HysteresisLaw,
-    palmgren_coefficient,
-)
+from geardyn.parameters.calibration import DEFAULT_STIFFNESS, restitution_for, table2_contact_stiffness
+from geardyn.parameters.dimensionless import natural_frequency
+from geardyn.physics.contact import EXPONENTS, ContactLaw, ContactStiffness, HysteresisLaw, palmgren_coefficient
 from geardyn.physics.friction import Lubrication
 from geardyn.physics.gear import GearPair
 from geardyn.physics.impact import (
@@ -30,6 +24,7 @@ from geardyn.physics.impact import (
     energy_impact_history,
     impulse_impact,
 )
+from geardyn.physics.meshing import MeshGeometry
 from geardyn.physics.operating import OperatingPoint
 from geardyn.physics.switching import MeshingCycle, SwitchingReading, switching_impacts
 
@@ -98,3 +93,43 @@ def switching_cycle(pair: GearPair, op: OperatingPoint, *, law: HysteresisLaw | 
     with the restitution given or calibrated for ``law`` and the reading ``stiffness`` of K."""
     hysteresis, e, _ = restitution_for(law, restitution, stiffness)
     return switching_impacts(pair, op, e, hysteresis, stiffness=stiffness, reading=reading, lubrication=lubrication)
+
+
+#: The longest impact, as a share of the natural period 2 pi / omega_n, that the impulsive
+#: approximation takes as instantaneous: an oscillator whose impacts last this share of its
+#: period keeps its period within 5 % of the resolved contact's (docs/model.md 6.8, derived
+#: and checked by tests/unit/parameters/test_impulsive_limit.py).
+IMPULSIVE_LIMIT = 0.025
+
+
+@dataclass(frozen=True)
+class ImpactTimescales:
+    """The ``durations`` (s, by impact) of a pair's impacts beside its natural period
+    2 pi / omega_n (``natural_period``, s) and the ``mesh_period`` (s) at the speed: an
+    impact is an impact where its duration is a small share of both."""
+
+    durations: dict[str, float]
+    natural_period: float
+    mesh_period: float
+
+    @property
+    def impulsive(self) -> bool:
+        """Whether every impact lasts at most :data:`IMPULSIVE_LIMIT` of the natural period."""
+        return max(self.durations.values()) <= IMPULSIVE_LIMIT * self.natural_period
+
+    def record(self) -> dict:
+        """The timescales as JSON: the two periods (us), each impact's duration over each
+        period, the limit and whether the impacts keep to it."""
+        return {"natural_period_us": self.natural_period * 1e6, "mesh_period_us": self.mesh_period * 1e6,
+                "over_natural_period": {k: d / self.natural_period for k, d in self.durations.items()},
+                "over_mesh_period": {k: d / self.mesh_period for k, d in self.durations.items()},
+                "impulsive_limit": IMPULSIVE_LIMIT, "impulsive": self.impulsive}
+
+
+def switching_timescales(pair: GearPair, cycle: MeshingCycle, coupling: bool = True) -> ImpactTimescales:
+    """The timescales of the switching impacts of ``cycle`` (:func:`switching_cycle` of
+    ``pair``): their durations beside the pair's natural period (with or without the
+    coupling of adjacent teeth in k_m) and the mesh period at the cycle's speed."""
+    return ImpactTimescales({name: imp.impact.duration for name, imp in cycle.impacts.items()},
+                            2.0 * math.pi / natural_frequency(pair, coupling),
+                            MeshGeometry(pair).mesh_period(cycle.operating_point.speed_rpm))

@@ -3,7 +3,7 @@ of a sweep, the dimensionless parameters or the operating point of a command, it
 
 from __future__ import annotations
 
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 
@@ -25,6 +25,11 @@ from geardyn.cli.options import (
     shared_options,
 )
 from geardyn.physics.errors import InvalidParameter, check_count
+
+if TYPE_CHECKING:
+    from geardyn.dynamics.simulate import Model
+    from geardyn.parameters.dimensionless import DimensionlessParameters
+    from geardyn.parameters.operating_point import AtOperatingPoint
 
 RestitutionOpt = Annotated[float | None, typer.Option("--restitution", help="coefficient of restitution in (0, 1] (default: the calibrated one)")]
 #: The options of every dynamic command beside its own: the physical operating point, the
@@ -71,7 +76,8 @@ PHYSICAL = {"speed": "speed_rpm", "torque": "torque_Nm", "power": "power_W", "ba
 NUMBERS = ("load", "omega", "damping", "error", "backlash")
 
 
-def _models_at(ctx: typer.Context, kind: str, shared: dict, config) -> tuple[dict, object, object]:
+def _models_at(ctx: typer.Context, kind: str, shared: dict,
+               config) -> tuple[dict[str, Model], DimensionlessParameters, AtOperatingPoint | None]:
     """A dynamic command's models of ``kind`` (by name) on the pair of ``config``, with its
     model options, and its dimensionless parameters and, where it was given one, its
     physical operating point (an :class:`~geardyn.parameters.operating_point.AtOperatingPoint`,

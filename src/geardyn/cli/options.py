@@ -27,10 +27,10 @@ from geardyn.dynamics.codes import (
 from geardyn.dynamics.models import (
     EXCITATION_OPTIONS,
     IMPACT_OPTIONS,
+    OPTION_FIELDS,
     SHARED_OPTIONS,
     ImpactModel,
     MeshExcitation,
-    option_fields,
 )
 from geardyn.dynamics.models import build_models as models_of
 from geardyn.dynamics.simulate import Model, check_state
@@ -73,8 +73,7 @@ RtolOpt = Annotated[float, typer.Option("--rtol", help="relative tolerance of th
 
 def _by_flag(names) -> dict[str, str]:
     """The model options ``names`` (field names) by the name of the command's argument."""
-    fields = {**option_fields(MeshExcitation), **option_fields(ImpactModel)}
-    return {(fields[name].metadata["flag"] or name): name for name in names}
+    return {(OPTION_FIELDS[name].metadata["flag"] or name): name for name in names}
 
 
 #: The options that shape the mesh excitation, those both models take and those of the
@@ -84,8 +83,8 @@ EXCITATION = tuple(_by_flag(EXCITATION_OPTIONS))
 BOTH_MODELS = tuple(_by_flag(SHARED_OPTIONS))
 IMPACT_ONLY = tuple(_by_flag(IMPACT_OPTIONS))
 #: The field of each command argument of a model option, in the order of the fields.
-FIELD_OF = _by_flag((*option_fields(MeshExcitation), *option_fields(ImpactModel)))
-_FIELDS = {name: {**option_fields(MeshExcitation), **option_fields(ImpactModel)}[f] for name, f in FIELD_OF.items()}
+FIELD_OF = _by_flag(OPTION_FIELDS)
+_FIELDS = {name: OPTION_FIELDS[f] for name, f in FIELD_OF.items()}
 _HINTS = {**typing.get_type_hints(MeshExcitation), **typing.get_type_hints(ImpactModel)}
 
 

@@ -431,6 +431,9 @@ SHARED_OPTIONS = tuple(name for name in option_fields(ImpactFreeModel) if name i
 IMPACT_OPTIONS = tuple(name for name in option_fields(ImpactModel) if name not in SHARED_OPTIONS)
 #: Every model option, in that order.
 MODEL_OPTIONS = EXCITATION_OPTIONS + SHARED_OPTIONS + IMPACT_OPTIONS
+#: The field of every model option by its name, in the order of the fields (the
+#: excitation's, then the impact model's, which holds every option of both models).
+OPTION_FIELDS = {**option_fields(MeshExcitation), **option_fields(ImpactModel)}
 #: The model of each name.
 MODELS = {"impact": ImpactModel, "impact-free": ImpactFreeModel}
 

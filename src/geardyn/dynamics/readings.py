@@ -21,12 +21,12 @@ from geardyn.dynamics.codes import BoundaryLaw, DampingRule, Pulses, StartState,
 from geardyn.dynamics.models import (
     EXCITATION_OPTIONS,
     MODEL_OPTIONS,
+    OPTION_FIELDS,
     SHARED_OPTIONS,
     ImpactFreeModel,
     ImpactModel,
     MeshExcitation,
     build_models,
-    option_fields,
     start_point,
 )
 from geardyn.dynamics.steady_state import CONSECUTIVE
@@ -141,7 +141,7 @@ def _declared(name: str) -> tuple[str, type, object]:
     """The field of a reading for the model option ``name``: its type and default as the
     model declares them."""
     owner = MeshExcitation if name in EXCITATION_OPTIONS else ImpactModel
-    return name, typing.get_type_hints(owner)[name], option_fields(owner)[name].default
+    return name, typing.get_type_hints(owner)[name], OPTION_FIELDS[name].default
 
 
 _PULSES = Pulses(ImpactModel().pulse_time.label)

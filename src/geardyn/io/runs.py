@@ -45,6 +45,12 @@ def _recorded(options: dict) -> dict:
     return {k: options[k] for k in RECORDED if k in options}
 
 
+def length_unit(operating_point: AtOperatingPoint | None) -> tuple[float, str]:
+    """The unit of the lengths a run reports, as (its size in half backlashes, its name): um
+    at a physical operating point, else the half backlash b_c."""
+    return (1.0, "b_c") if operating_point is None else (operating_point.half_backlash_m * 1e6, "um")
+
+
 def _at(model: Model, omega: float, operating_point: AtOperatingPoint | None) -> dict:
     """The JSON of where a run lies: its physical operating point (where it has one) and the
     pinion speed of ``omega`` for the model's pair (with the paper's inertias, kg mm^2, the
@@ -72,10 +78,8 @@ class TrajectoryReport:
 
     @property
     def length(self) -> tuple[float, str]:
-        """The unit of lengths reported: (its size in half backlashes, its name): um at an
-        operating point, else the half backlash b_c."""
-        at = self.operating_point
-        return (1.0, "b_c") if at is None else (at.half_backlash_m * 1e6, "um")
+        """The unit of the lengths reported (:func:`length_unit`)."""
+        return length_unit(self.operating_point)
 
     @property
     def mesh_frequency_hz(self) -> float | None:

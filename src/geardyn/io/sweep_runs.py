@@ -18,7 +18,7 @@ from geardyn.analysis.refine import by_continuation, window_branches
 from geardyn.analysis.response import hysteresis, jumps
 from geardyn.analysis.sweep import SweepResult, axis, sweep, transitions
 from geardyn.dynamics.simulate import Model, check_state
-from geardyn.io.runs import bifurcation_run
+from geardyn.io.runs import bifurcation_run, length_unit
 from geardyn.parameters.dimensionless import DimensionlessParameters, pinion_speed_rpm
 from geardyn.parameters.operating_point import AtOperatingPoint, speeds_to_omegas
 from geardyn.physics.errors import InvalidParameter
@@ -171,9 +171,8 @@ class ResponseReport:
 
     @property
     def length(self) -> tuple[float, str]:
-        """(the unit of lengths in half backlashes, its name): um at an operating point, else b_c."""
-        at = self.operating_point
-        return (1.0, "b_c") if at is None else (at.half_backlash_m * 1e6, "um")
+        """The unit of the lengths reported (:func:`~geardyn.io.runs.length_unit`)."""
+        return length_unit(self.operating_point)
 
     @property
     def ranges(self) -> list[tuple[float, float]]:
